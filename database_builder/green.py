@@ -1,0 +1,162 @@
+"""Two-dimensional deep-water free-surface Green function and its integrals over straight panels.
+
+Coordinates (y, z), z up, mean free surface z = 0, time dependence e^{-iωt}, K = ω²/g.
+For a source at (ξ, η) below the free surface (η ≤ 0) and a field point (y, z) (z ≤ 0)
+
+    G = ln r − ln r₁ − 2 PV∫₀^∞ e^{k(z+η)} cos k(y−ξ) / (k − K) dk − 2πi e^{K(z+η)} cos K(y−ξ)
+
+with r the distance to the source and r₁ the distance to its image above the free surface
+(Wehausen & Laitone 1960, §13). G satisfies ∂G/∂z = K G on z = 0 and behaves as
+−2πi e^{Kz} e^{iK|y|} far away: outgoing waves for e^{-iωt}. With w = (z+η) + i|y−ξ| the
+principal-value integral is Re[e^{Kw}(E1(Kw) + iπ)], so that
+
+    G = ln r − ln r₁ − 2 Re Q(Kw) − 2πi e^{Kw},        Q(z) = e^{z} E1(z).        (G1)
+
+Because dQ/dw = K Q − 1/w, the field-point gradient of the wave part needs Q alone:
+
+    ∂G/∂z = ∂(ln r + ln r₁)/∂z − 2K Re Q − 2πiK e^{Kw}                               (G2)
+    ∂G/∂y = ∂(ln r + ln r₁)/∂y + 2K sgn(y−ξ) [Im Q + π e^{Kw}]                       (G3)
+
+and the integrals of Q and e^{Kw} along a straight panel are closed-form, w being linear in the
+arc length s wherever y − ξ keeps its sign: ∫Q ds = [P(Kw)] / (K dw/ds) with
+P(z) = Q(z) + ln z, and ∫e^{Kw} ds = [e^{Kw}] / (K dw/ds). The Rankine parts ln r and ln r₁ are
+integrated analytically too, so every panel integral is exact for constant source strength.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import special
+
+EULER_GAMMA = float(np.euler_gamma)
+
+try:  # fast vectorised evaluation, when available
+    from .expint import exp_e1 as _exp_e1_fast, exp_e1_plus_log as _exp_e1_plus_log_fast
+except ImportError:  # pragma: no cover - fallback to scipy
+    _exp_e1_fast = None
+    _exp_e1_plus_log_fast = None
+
+
+def exp_e1(z):
+    """Q(z) = e^z E1(z) for Re z ≤ 0, Im z ≥ 0 (branch from Im z → +0 on the negative axis)."""
+    z = np.asarray(z, dtype=complex)
+    if _exp_e1_fast is not None:
+        return _exp_e1_fast(z)
+    return np.exp(z) * special.exp1(z)
+
+
+def exp_e1_plus_log(z):
+    """P(z) = e^z E1(z) + ln z, finite at z = 0 where it equals −γ."""
+    z = np.asarray(z, dtype=complex)
+    if _exp_e1_plus_log_fast is not None:
+        return _exp_e1_plus_log_fast(z)
+    out = np.empty_like(z)
+    small = np.abs(z) < 1e-3
+    zs = z[small]
+    # E1(z) + ln z = −γ + z − z²/4 + z³/18 − ...; P = e^z (E1 + ln z) + (1 − e^z) ln z
+    h = -EULER_GAMMA + zs - zs**2 / 4 + zs**3 / 18
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lz = np.where(zs == 0, 0.0, np.log(np.where(zs == 0, 1.0, zs)))
+    out[small] = np.exp(zs) * h + (1 - np.exp(zs)) * lz
+    zl = z[~small]
+    out[~small] = np.exp(zl) * special.exp1(zl) + np.log(zl)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# point values (tests, far field)
+# ---------------------------------------------------------------------------------------------
+def green_function(y, z, xi, eta, K):
+    """G(y, z; ξ, η) of eq. (G1), broadcast over all arguments."""
+    y, z, xi, eta = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (y, z, xi, eta)))
+    Y = y - xi
+    r = np.hypot(Y, z - eta)
+    r1 = np.hypot(Y, z + eta)
+    w = (z + eta) + 1j * np.abs(Y)
+    return np.log(r) - np.log(r1) - 2 * exp_e1(K * w).real - 2j * np.pi * np.exp(K * w)
+
+
+# ---------------------------------------------------------------------------------------------
+# Rankine panel integrals (frequency independent)
+# ---------------------------------------------------------------------------------------------
+def log_panel_integrals(fy, fz, ay, az, by, bz):
+    """∫ ln|x − ξ(s)| ds over the straight panel a→b, and its gradient with respect to x.
+
+    Field points (fy, fz) and panel ends broadcast together. Returns (I, dI/dy, dI/dz). For a field
+    point on the panel itself, the normal part of the gradient is its principal value, 0.
+    """
+    dy, dz = by - ay, bz - az
+    L = np.hypot(dy, dz)
+    ty, tz = dy / L, dz / L
+    ry, rz = fy - ay, fz - az
+    u = ry * ty + rz * tz          # along the panel from a
+    v = ry * tz - rz * ty          # across the panel (normal n̂ = (tz, −ty))
+    ra = np.hypot(u, v)
+    rb = np.hypot(u - L, v)
+    on_panel = (np.abs(v) <= 1e-12 * L) & (u > 0) & (u < L)
+    theta = np.where(on_panel, 0.0, np.arctan2(v * L, u * (u - L) + v * v))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        la = np.where(ra > 0, np.log(np.where(ra > 0, ra, 1.0)), 0.0)
+        lb = np.where(rb > 0, np.log(np.where(rb > 0, rb, 1.0)), 0.0)
+    integral = u * la - (u - L) * lb - L + v * theta
+    dlog = la - lb                  # d/du
+    grad_y = dlog * ty + theta * tz
+    grad_z = dlog * tz - theta * ty
+    return integral, grad_y, grad_z
+
+
+# ---------------------------------------------------------------------------------------------
+# wave-part panel integrals (frequency dependent)
+# ---------------------------------------------------------------------------------------------
+def wave_panel_integrals(K, fy, fz, node_y, node_z, ia, ib, with_gradient=True):
+    """Frequency-dependent panel integrals of G for every field point and panel.
+
+    Field points (fy, fz) have shape (M,); panels j run from node ia[j] to node ib[j] of the node
+    arrays (node_y, node_z), so that the special functions are evaluated once per field point and
+    node. Returns (I_w, J_y, J_z), each of shape (F, M, N) for K of shape (F,), with
+    I_w = ∫(G − ln r + ln r₁) ds = ∫(−2 Re Q − 2πi e^{Kw}) ds and (J_y, J_z) =
+    ∇∫(G − ln r − ln r₁) ds (eqs. G2, G3); the Rankine remainders come from
+    `log_panel_integrals`. The gradient is None when with_gradient is False. A panel is split
+    where y − ξ(s) changes sign, so that w(s) is linear on each part.
+    """
+    K = np.asarray(K, dtype=float)[:, None, None]
+    fy = np.asarray(fy, dtype=float)[:, None]
+    fz = np.asarray(fz, dtype=float)[:, None]
+    ay, az, by, bz = node_y[ia], node_z[ia], node_y[ib], node_z[ib]
+    L = np.hypot(by - ay, bz - az)
+    ty, tz = (by - ay) / L, (bz - az) / L
+
+    w_nodes = (fz + node_z[None, :]) + 1j * np.abs(fy - node_y[None, :])     # (M, Nn)
+    P_nodes = exp_e1_plus_log(K * w_nodes)
+    E_nodes = np.exp(K * w_nodes)
+    Pa, Pb = P_nodes[:, :, ia], P_nodes[:, :, ib]
+    Ea, Eb = E_nodes[:, :, ia], E_nodes[:, :, ib]
+
+    ya, yb = fy - ay[None, :], fy - by[None, :]          # y − ξ at both ends, (M, N)
+    split = ya * yb < 0
+    sgn_a = np.sign(ya)
+    sgn_b = np.where(split, -sgn_a, np.sign(fy - 0.5 * (ay + by)[None, :]))
+    # one linear piece from a to b, unless split: then a→m and m→b with m on y = ξ
+    Pm, Em = Pa.copy(), Ea.copy()                         # m = a when not split
+    if split.any():
+        i_f, j_p = np.nonzero(split)
+        tau = ya[i_f, j_p] / (ya[i_f, j_p] - yb[i_f, j_p])
+        mz = az[j_p] + tau * (bz[j_p] - az[j_p])
+        w_m = (fz[i_f, 0] + mz).astype(complex)           # y − ξ = 0 there: w real
+        Pm[:, i_f, j_p] = exp_e1_plus_log(K[:, :, 0] * w_m[None, :])
+        Em[:, i_f, j_p] = np.exp(K[:, :, 0] * w_m[None, :])
+
+    I_w = 0.0
+    J_y = 0.0
+    J_z = 0.0
+    for P0, P1, E0, E1_, sgn in ((Pa, Pm, Ea, Em, sgn_a), (Pm, Pb, Em, Eb, sgn_b)):
+        dwds = tz[None, :] - 1j * sgn * ty[None, :]      # d/ds of (z+η) + i sgn (y−ξ)
+        kd = K * dwds                                     # never 0 for a panel of finite length
+        int_Q = (P1 - P0) / kd
+        int_E = (E1_ - E0) / kd
+        I_w = I_w - 2 * int_Q.real - 2j * np.pi * int_E
+        if with_gradient:
+            J_z = J_z - 2 * K * int_Q.real - 2j * np.pi * K * int_E
+            J_y = J_y + 2 * K * sgn * (int_Q.imag + np.pi * int_E)
+    if not with_gradient:
+        return I_w, None, None
+    return I_w, J_y, J_z

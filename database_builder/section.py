@@ -1,0 +1,377 @@
+"""Boundary-element solution of the 2D heave radiation and head-sea diffraction problems of one
+(twin or single) ship section in deep water — Frank's close-fit source method (1967) with the
+free-surface Green function of `green.py`, symmetry about y = 0 and an interior free-surface lid
+against irregular frequencies.
+
+Sources of constant strength σ_j on straight panels of one demi-hull's wetted contour (the other
+demi-hull, or the other half of a monohull, is its mirror image y → −y) and, for the removal of
+irregular frequencies, on "lid" panels closing the demi-hull on the interior free surface z = 0
+(the extended boundary-integral idea of Kleinman 1982 and Lee, Newman & Zhu 1996, in a
+form suited to the source formulation):
+
+    π σ_i + Σ_j σ_j ∂/∂n_i ∫_j G_s ds = v_i                on the body (n into the fluid)   (S1)
+    2π σ_l − K Σ_j σ_j ∫_j G_s ds = 0  i.e. ∂φ/∂z = 0      on the lid, from below           (S2)
+
+with G_s(x; ξ, η) = G(x; ξ, η) + G(x; −ξ, η). Below a lid source the source layer gives
+∂φ/∂z = Kφ − 2πσ (G satisfies ∂G/∂z = KG on z = 0 elsewhere), so (S2) makes the interior problem
+a mixed Dirichlet (body) – Neumann (lid) problem, which has no eigenvalues: the solution is
+unique at every frequency, the exterior potential is unchanged, and, unlike an interior
+condition φ = 0 on the lid, the interior field stays regular at the waterline corners.
+
+Radiation (unit heave velocity): v = n_z. Diffraction of the head-sea incident wave
+φ0 = (−ig/ω0) e^{kz} per unit amplitude (x-derivative dropped, as strip theory does):
+v = −∂φ0/∂n = iω0 e^{kz} n_z. Sectional quantities (pressure −ρ∂Φ/∂t, the normal pointing into
+the hull for forces, e^{−iωe t}):
+
+    a33 + i b33/ωe = −ρ ∫ φ3 n_z dl,    f_D = −iρωe ∫ φ7 n_z dl,    f_FK = −ρg ∫ e^{kz} n_z dl
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .green import log_panel_integrals, wave_panel_integrals
+
+
+class SectionGeometryError(ValueError):
+    """A section contour that the solver cannot panel."""
+
+
+# ---------------------------------------------------------------------------------------------
+# geometry
+# ---------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Panels:
+    """Straight panels: node arrays a (start) and b (end), shape (N,), in section coordinates
+    (y from the ship's centre plane, z from the local free surface, negative below)."""
+
+    node_y: np.ndarray              # nodes of the body chain, then of the lid chain
+    node_z: np.ndarray
+    ia: np.ndarray                  # panel j runs from node ia[j] to node ib[j]
+    ib: np.ndarray
+    n_body: int
+
+    @property
+    def ay(self):
+        return self.node_y[self.ia]
+
+    @property
+    def az(self):
+        return self.node_z[self.ia]
+
+    @property
+    def by(self):
+        return self.node_y[self.ib]
+
+    @property
+    def bz(self):
+        return self.node_z[self.ib]
+
+    @property
+    def n(self) -> int:
+        return self.ay.size
+
+    @property
+    def length(self):
+        return np.hypot(self.by - self.ay, self.bz - self.az)
+
+    @property
+    def mid(self):
+        return 0.5 * (self.ay + self.by), 0.5 * (self.az + self.bz)
+
+    @property
+    def normal(self):
+        """Unit normal into the fluid: (t_z, −t_y) for contours ordered with y increasing."""
+        L = self.length
+        return (self.bz - self.az) / L, -(self.by - self.ay) / L
+
+    def mirrored(self) -> "Panels":
+        """The image y → −y (the other demi-hull, or the other half of a monohull)."""
+        return Panels(-self.node_y, self.node_z, self.ia, self.ib, self.n_body)
+
+
+def wetted_polyline(y, z, draught):
+    """Part of the open polyline (y, z) below z = draught, with the waterline points inserted.
+
+    The polyline is one demi-hull contour (or a half section), each side single-valued in z, so
+    the wetted part is one connected piece between the first and the last crossing.
+    """
+    y = np.asarray(y, dtype=float)
+    z = np.asarray(z, dtype=float)
+    below = z < draught
+    if not below.any():
+        return np.empty(0), np.empty(0)
+    i0 = int(np.argmax(below))
+    i1 = int(len(z) - 1 - np.argmax(below[::-1]))
+    py, pz = list(y[i0:i1 + 1]), list(z[i0:i1 + 1])
+    if i0 > 0:  # crossing between i0-1 and i0
+        t = (draught - z[i0]) / (z[i0 - 1] - z[i0])
+        py.insert(0, y[i0] + t * (y[i0 - 1] - y[i0]))
+        pz.insert(0, draught)
+    if i1 < len(z) - 1:
+        t = (draught - z[i1]) / (z[i1 + 1] - z[i1])
+        py.append(y[i1] + t * (y[i1 + 1] - y[i1]))
+        pz.append(draught)
+    return np.array(py), np.array(pz)
+
+
+def _resample(py, pz, fractions):
+    """Points at the given fractions of the arc length of the polyline (py, pz)."""
+    seg = np.hypot(np.diff(py), np.diff(pz))
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    target = fractions * s[-1]
+    return np.interp(target, s, py), np.interp(target, s, pz)
+
+
+def panel_section(y, z, draught, separation, n_body=40, n_lid=None):
+    """Panels of the wetted section at `draught` (heights above the baseline, like z).
+
+    y, z: one demi-hull contour in the hull-file convention (lateral offset from the demi-hull
+    centre plane, positive outboard; height above the baseline), ordered from the inboard deck
+    edge round the keel to the outboard deck edge. separation = 0 means a monohull: y, z must then
+    be symmetric and only the half y ≥ 0 is panelled. Nodes cluster towards the waterline.
+    Returns None for a dry section.
+    """
+    y = np.asarray(y, dtype=float)
+    z = np.asarray(z, dtype=float)
+    mono = separation <= 0.0
+    if mono:
+        keep = y >= 0.0
+        if not keep.any():
+            return None
+        first = int(np.argmax(keep))
+        if first > 0 and y[first] > 0.0:  # insert the point on y = 0
+            t = -y[first - 1] / (y[first] - y[first - 1])
+            y = np.concatenate([[0.0], y[first:]])
+            z = np.concatenate([[z[first - 1] + t * (z[first] - z[first - 1])], z[first:]])
+        else:
+            y, z = y[first:], z[first:]
+    wy, wz = wetted_polyline(y, z, draught)
+    if wy.size < 2:
+        return None
+    width = wy[-1] - wy[0] if not mono else wy[-1]
+    girth = np.hypot(np.diff(wy), np.diff(wz)).sum()
+    if girth <= 1e-9 * max(1.0, abs(draught)) or (width <= 0 and girth <= 1e-6):
+        return None
+    if mono:
+        k = np.arange(n_body + 1)
+        frac = np.sin(0.5 * np.pi * k / n_body)            # cluster at the waterline
+    else:
+        k = np.arange(n_body + 1)
+        frac = 0.5 * (1.0 - np.cos(np.pi * k / n_body))      # cluster at both waterlines
+    ny, nz = _resample(wy, wz, frac)
+    offset = 0.0 if mono else 0.5 * separation
+    ny = ny + offset
+    nz = nz - draught
+    if n_lid is None:
+        n_lid = max(4, int(round(n_body * max(width, 0.0) / max(girth, 1e-12))))
+    if width > 1e-9 * girth and n_lid > 0:
+        y_in = 0.0 if mono else ny[0]
+        y_out = ny[-1]
+        # lid ordered so that its normal (t_z, −t_y) points up, out of the interior: y decreasing
+        ly = y_out + (y_in - y_out) * 0.5 * (1.0 - np.cos(np.pi * np.arange(n_lid + 1) / n_lid))
+        lz = np.zeros_like(ly)
+    else:
+        ly = lz = np.empty(0)
+        n_lid = 0
+    node_y = np.concatenate([ny, ly])
+    node_z = np.concatenate([nz, lz])
+    nbn = ny.size
+    ia = np.concatenate([np.arange(nbn - 1), nbn + np.arange(ly.size - 1)])
+    ib = ia + 1
+    seg = np.hypot(node_y[ib] - node_y[ia], node_z[ib] - node_z[ia])
+    keep = seg > 1e-12 * girth
+    n_body_kept = int(keep[:nbn - 1].sum())
+    return Panels(node_y, node_z, ia[keep], ib[keep], n_body_kept)
+
+
+# ---------------------------------------------------------------------------------------------
+# influence matrices
+# ---------------------------------------------------------------------------------------------
+@dataclass
+class _Influence:
+    """Frequency-independent (Rankine) parts of the influence matrices of one panelled section."""
+
+    panels: Panels
+    fy: np.ndarray                  # collocation points (panel midpoints)
+    fz: np.ndarray
+    ny: np.ndarray                  # normals at the collocation points (body rows)
+    nz: np.ndarray
+    pot_rankine: np.ndarray         # Σ_mirror ∫(ln r − ln r₁)          (N, N)
+    dn_rankine: np.ndarray          # Σ_mirror ∂n ∫(ln r + ln r₁), body rows only (Nb, N)
+    sources: tuple = field(default_factory=tuple)   # (panels, mirrored panels)
+
+
+def _influence(panels: Panels) -> _Influence:
+    fy, fz = panels.mid
+    ny, nz = panels.normal
+    nb = panels.n_body
+    F = (fy[:, None], fz[:, None])
+    sources = (panels, panels.mirrored())
+    pot = np.zeros((panels.n, panels.n))
+    dn = np.zeros((nb, panels.n))
+    for src in sources:
+        ay, az, by, bz = (a[None, :] for a in (src.ay, src.az, src.by, src.bz))
+        i_r, gy_r, gz_r = log_panel_integrals(*F, ay, az, by, bz)
+        i_i, gy_i, gz_i = log_panel_integrals(*F, ay, -az, by, -bz)     # image above z = 0
+        pot += i_r - i_i
+        dn += ny[:nb, None] * (gy_r + gy_i)[:nb] + nz[:nb, None] * (gz_r + gz_i)[:nb]
+    return _Influence(panels, fy, fz, ny, nz, pot, dn, sources)
+
+
+def _system(inf: _Influence, K):
+    """Potential matrix Φ (F, N, N) and system matrix A (F, N, N) of eqs. (S1)-(S2)."""
+    nb = inf.panels.n_body
+    pot = inf.pot_rankine[None].astype(complex)
+    dn = inf.dn_rankine[None].astype(complex)
+    for src in inf.sources:
+        i_w, j_y, j_z = wave_panel_integrals(K, inf.fy, inf.fz, src.node_y, src.node_z,
+                                             src.ia, src.ib)
+        pot = pot + i_w
+        dn = dn + inf.ny[None, :nb, None] * j_y[:, :nb] + inf.nz[None, :nb, None] * j_z[:, :nb]
+    A = np.empty_like(pot)
+    A[:, :nb] = dn
+    A[:, :nb, :nb] += np.pi * np.eye(nb)
+    nl = inf.panels.n - nb
+    A[:, nb:] = -K[:, None, None] * pot[:, nb:]
+    A[:, nb:, nb:] += 2.0 * np.pi * np.eye(nl)
+    return pot, A
+
+
+def _mean_exp(panels: Panels, k):
+    """Panel means of e^{kz}, exact for straight panels: shape (len(k), n_body)."""
+    nb = panels.n_body
+    za, zb = panels.az[:nb], panels.bz[:nb]
+    kk = np.asarray(k, dtype=float)[:, None]
+    x = kk * (zb - za)
+    ratio = np.where(np.abs(x) < 1e-8, 1.0 + 0.5 * x, np.expm1(x) / np.where(x == 0, 1.0, x))
+    return np.exp(kk * za) * ratio
+
+
+# ---------------------------------------------------------------------------------------------
+# results
+# ---------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SectionResult:
+    """Coefficients of one whole (twin or single) section at one draught."""
+
+    omega: np.ndarray               # rad/s, encounter frequencies (F,)
+    wavenumber: np.ndarray          # rad/m (Nk,)
+    added_mass: np.ndarray          # kg/m (F,)
+    radiation_damping: np.ndarray   # kg/(m s) (F,)
+    froude_krylov: np.ndarray       # N/m per m (Nk,)
+    diffraction: np.ndarray         # N/m per m, complex (F, Nk)
+    diffraction_haskind: np.ndarray  # the same through the heave potential (reciprocity)
+    far_field_damping: np.ndarray   # kg/(m s) from the radiated wave amplitude (energy balance)
+    panels: Panels | None = None
+
+
+def _dry(omega, wavenumber):
+    F, Nk = len(omega), len(wavenumber)
+    z = np.zeros(F)
+    return SectionResult(omega, wavenumber, z, z.copy(), np.zeros(Nk), np.zeros((F, Nk), complex),
+                         np.zeros((F, Nk), complex), z.copy(), None)
+
+
+def solve_section(y, z, draught, separation, omega, wavenumber=(), rho=1025.0, g=9.81,
+                  n_panels=20, n_lid=None, remove_irregular_frequencies=True, far_field=False,
+                  extrapolate=True):
+    """Heave added mass and damping, Froude–Krylov and diffraction force of one section.
+
+    y, z: one demi-hull contour (see `panel_section`); draught: waterline height above the
+    baseline; separation: demi-hull centre-plane distance (0: monohull); omega: encounter
+    frequencies [rad/s]; wavenumber: incident wave numbers [rad/m] for the excitation;
+    n_panels: panels on each side of a demi-hull (keel to waterline). Each quantity is for the
+    whole section (both demi-hulls).
+
+    Flat constant-source panels converge at first order in the panel size (the curvature of
+    the contour within a panel is lost), so by default the radiation and diffraction results
+    are Richardson-extrapolated from n_panels and n_panels/2: 2·f(h) − f(2h), second order.
+    """
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    wavenumber = np.atleast_1d(np.asarray(wavenumber, dtype=float))
+    if omega.size == 0 or np.any(omega <= 0) or not np.all(np.isfinite(omega)):
+        raise ValueError(f"omega must be positive and finite, got {omega}")
+    if np.any(wavenumber < 0) or not np.all(np.isfinite(wavenumber)):
+        raise ValueError(f"wavenumber must be non-negative and finite, got {wavenumber}")
+    if n_panels < 4:
+        raise ValueError(f"n_panels must be at least 4, got {n_panels}")
+    sides = 1 if separation <= 0.0 else 2
+    lid = None if remove_irregular_frequencies else 0
+    fine = _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, sides * n_panels,
+                       lid if lid is not None else n_lid, far_field)
+    if fine is None:
+        return _dry(omega, wavenumber)
+    if not extrapolate:
+        return fine
+    coarse_lid = lid if lid is not None else (None if n_lid is None else max(2, n_lid // 2))
+    coarse = _solve_once(y, z, draught, separation, omega, wavenumber, rho, g,
+                         sides * (n_panels // 2), coarse_lid, far_field)
+    if coarse is None:
+        return fine
+
+    def rich(a, b):
+        return 2.0 * a - b
+
+    return SectionResult(omega, wavenumber, rich(fine.added_mass, coarse.added_mass),
+                         rich(fine.radiation_damping, coarse.radiation_damping),
+                         fine.froude_krylov, rich(fine.diffraction, coarse.diffraction),
+                         rich(fine.diffraction_haskind, coarse.diffraction_haskind),
+                         rich(fine.far_field_damping, coarse.far_field_damping), fine.panels)
+
+
+def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_lid, far_field):
+    panels = panel_section(y, z, draught, separation, n_body=n_body, n_lid=n_lid)
+    if panels is None:
+        return None
+    inf = _influence(panels)
+    K = omega**2 / g
+    pot, A = _system(inf, K)
+    nb = panels.n_body
+    L = panels.length[:nb]
+    nz = inf.nz[:nb]
+    Nk = wavenumber.size
+    e_k = _mean_exp(panels, wavenumber)                      # (Nk, nb)
+    omega0 = np.sqrt(g * wavenumber)
+    rhs = np.zeros((omega.size, panels.n, 1 + Nk), dtype=complex)
+    rhs[:, :nb, 0] = nz
+    rhs[:, :nb, 1:] = (1j * omega0[:, None] * e_k * nz[None, :]).T[None]
+    sigma = np.linalg.solve(A, rhs)
+    phi = np.einsum("fij,fjr->fir", pot[:, :nb], sigma)      # potentials on the body
+    weight = 2.0 * L * nz                                     # both halves of the section
+    phi3 = phi[:, :, 0]
+    c3 = -rho * phi3 @ weight
+    f_d = -1j * rho * omega[:, None] * np.einsum("fir,i->fr", phi[:, :, 1:], weight)
+    # Haskind/STF through the heave potential: ∫φ7 n_z = −∫φ3 ∂φ0/∂n = iω0 ∫φ3 e^{kz} n_z
+    f_d_h = rho * omega[:, None] * omega0[None, :] * np.einsum("fi,ki->fk", phi3,
+                                                              e_k * weight[None, :])
+    f_fk = -rho * g * (e_k * weight[None, :]).sum(axis=1)
+    ff = (far_field_damping(inf, sigma[:, :, 0], K, omega, rho) if far_field
+          else np.full(omega.size, np.nan))
+    return SectionResult(omega, wavenumber, c3.real, omega * c3.imag, f_fk, f_d, f_d_h, ff,
+                         panels)
+
+
+def far_field_damping(inf: _Influence, sigma, K, omega, rho):
+    """b33 from the amplitude of the radiated waves far away: b33 = ρ ω |φ3(y→∞, 0)|².
+
+    (2D deep-water energy balance b33 = ρg²|A|²/(ω³|ξ3|²) for a section symmetric about y = 0,
+    with the wave amplitude A = (ω²/g) |ξ3| |φ3| at the free surface.) The potential is evaluated
+    with the full Green function at a point 40 wavelengths away, where the local field has
+    decayed below 1e-5 of the wave.
+    """
+    out = np.empty(omega.size)
+    for f, k in enumerate(K):
+        y_far = np.array([40.0 * 2.0 * np.pi / k + inf.fy.max()])
+        z_far = np.array([-1e-12])
+        total = 0.0
+        for src in inf.sources:
+            ay, az, by, bz = (a[None, :] for a in (src.ay, src.az, src.by, src.bz))
+            i_r, _, _ = log_panel_integrals(y_far[:, None], z_far[:, None], ay, az, by, bz)
+            i_i, _, _ = log_panel_integrals(y_far[:, None], z_far[:, None], ay, -az, by, -bz)
+            i_w, _, _ = wave_panel_integrals(np.array([k]), y_far, z_far, src.node_y,
+                                             src.node_z, src.ia, src.ib, with_gradient=False)
+            total = total + ((i_r - i_i)[None] + i_w)[0, 0] @ sigma[f]
+        out[f] = rho * omega[f] * abs(total) ** 2
+    return out
