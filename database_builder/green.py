@@ -92,7 +92,7 @@ def log_panel_integrals(fy, fz, ay, az, by, bz):
     v = ry * tz - rz * ty          # across the panel (normal n̂ = (tz, −ty))
     ra = np.hypot(u, v)
     rb = np.hypot(u - L, v)
-    on_panel = (np.abs(v) <= 1e-12 * L) & (u > 0) & (u < L)
+    on_panel = (np.abs(v) <= 1e-12 * (L + np.abs(fy) + np.abs(fz))) & (u > 0) & (u < L)
     theta = np.where(on_panel, 0.0, np.arctan2(v * L, u * (u - L) + v * v))
     with np.errstate(divide="ignore", invalid="ignore"):
         la = np.where(ra > 0, np.log(np.where(ra > 0, ra, 1.0)), 0.0)
@@ -133,8 +133,9 @@ def wave_panel_integrals(K, fy, fz, node_y, node_z, ia, ib, with_gradient=True):
 
     ya, yb = fy - ay[None, :], fy - by[None, :]          # y − ξ at both ends, (M, N)
     split = ya * yb < 0
-    sgn_a = np.sign(ya)
-    sgn_b = np.where(split, -sgn_a, np.sign(fy - 0.5 * (ay + by)[None, :]))
+    # sign of y − ξ on a→m and on m→b; when not split, a→m is empty and takes the sign of m→b
+    sgn_b = np.where(split, -np.sign(ya), np.sign(fy - 0.5 * (ay + by)[None, :]))
+    sgn_a = np.where(split, np.sign(ya), sgn_b)
     # one linear piece from a to b, unless split: then a→m and m→b with m on y = ξ
     Pm, Em = Pa.copy(), Ea.copy()                         # m = a when not split
     if split.any():

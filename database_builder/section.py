@@ -116,11 +116,22 @@ def wetted_polyline(y, z, draught):
     return np.array(py), np.array(pz)
 
 
-def _resample(py, pz, fractions):
-    """Points at the given fractions of the arc length of the polyline (py, pz)."""
+def _resample(py, pz, fractions, corner_angle=np.radians(15.0)):
+    """Points at the given fractions of the arc length of the polyline (py, pz).
+
+    Corners of the polyline (turning by more than `corner_angle`: a chine, a keel corner) are
+    kept exactly: the node nearest to each corner is moved onto it.
+    """
     seg = np.hypot(np.diff(py), np.diff(pz))
     s = np.concatenate([[0.0], np.cumsum(seg)])
     target = fractions * s[-1]
+    if py.size > 2:
+        heading = np.arctan2(np.diff(pz), np.diff(py))
+        turn = np.abs(np.angle(np.exp(1j * np.diff(heading))))
+        for c in s[1:-1][turn > corner_angle]:
+            k = 1 + int(np.argmin(np.abs(target[1:-1] - c)))
+            target[k] = c
+        target = np.maximum.accumulate(target)
     return np.interp(target, s, py), np.interp(target, s, pz)
 
 
@@ -214,6 +225,11 @@ def _influence(panels: Panels) -> _Influence:
     for src in sources:
         ay, az, by, bz = (a[None, :] for a in (src.ay, src.az, src.by, src.bz))
         i_r, gy_r, gz_r = log_panel_integrals(*F, ay, az, by, bz)
+        if src is panels:
+            # a panel's own midpoint: the gradient is exactly the principal value, 0 (the
+            # jump π σ is added in the system); no tolerance test on tiny panels
+            gy_r[np.diag_indices(panels.n)] = 0.0
+            gz_r[np.diag_indices(panels.n)] = 0.0
         i_i, gy_i, gz_i = log_panel_integrals(*F, ay, -az, by, -bz)     # image above z = 0
         pot += i_r - i_i
         dn += ny[:nb, None] * (gy_r + gy_i)[:nb] + nz[:nb, None] * (gz_r + gz_i)[:nb]

@@ -1,0 +1,207 @@
+"""The sectional hydrodynamic database: grid, parallel build and NetCDF file.
+
+For every station × draught level the 2D section problem (`section.solve_section`) is solved
+at every encounter frequency of the `omega` axis, with the diffraction problem at every incident
+wave number of the `wavenumber` axis, so that any forward speed up to `max_froude_number` can be
+looked up at run time. Hydrostatic section properties come from `hull`. The file layout is
+documented in docs/architecture.md and docs/database.md.
+"""
+from __future__ import annotations
+
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.io import netcdf_file
+
+from . import __version__
+from .hull import (Hull, hull_length, section_area, section_centroid_z, waterline_beam)
+from .section import solve_section
+
+
+@dataclass(frozen=True)
+class Grid:
+    """Axes of the database. Draughts are waterline heights above the baseline [m]."""
+
+    draught: np.ndarray
+    omega: np.ndarray          # encounter frequency [rad/s]
+    wavenumber: np.ndarray     # incident wave number [rad/m]
+    max_froude_number: float
+    n_panels: int = 20
+
+
+def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_omega=40,
+                 n_wavenumber=24, max_froude_number=0.7, n_panels=20) -> Grid:
+    """Grid for wave frequencies ω0 in `wave_frequency_range` [rad/s] and speeds up to
+    `max_froude_number`: ωe from ω0_min to ω0_max + k_max U_max (head seas), k from ω0²/g.
+
+    Draught levels run from 15 % of the design draught to the deck edge or the underside of
+    the cross-deck, whichever is lower, with the design draught itself a level.
+    """
+    w0_min, w0_max = (float(v) for v in wave_frequency_range)
+    if not (0 < w0_min < w0_max):
+        raise ValueError(f"wave_frequency_range must be 0 < min < max, got {wave_frequency_range}")
+    if n_draughts < 4 or n_omega < 2 or n_wavenumber < 2:
+        raise ValueError("need at least 4 draught levels, 2 frequencies and 2 wave numbers")
+    if max_froude_number < 0:
+        raise ValueError(f"max_froude_number must be >= 0, got {max_froude_number}")
+    g = hull.g
+    u_max = max_froude_number * np.sqrt(g * hull_length(hull))
+    k_min, k_max = w0_min**2 / g, w0_max**2 / g
+    omega = np.linspace(w0_min, w0_max + k_max * u_max, n_omega)
+    wavenumber = np.linspace(k_min, k_max, n_wavenumber)
+    T = hull.design_draught
+    top = hull.deck_height if hull.wetdeck_height is None else min(hull.deck_height,
+                                                                   hull.wetdeck_height)
+    n_below = max(2, int(round(n_draughts * 0.5)))
+    below = np.linspace(0.15 * T, T, n_below)
+    above = np.linspace(T, top, n_draughts - n_below + 1)[1:]
+    return Grid(np.concatenate([below, above]), omega, wavenumber, float(max_froude_number),
+                int(n_panels))
+
+
+def _contour(hull: Hull, i: int):
+    st = hull.stations[i]
+    return st.y, st.z
+
+
+def _solve_task(args):
+    y, z, draughts, separation, omega, wavenumber, rho, g, n_panels = args
+    out = []
+    for d in draughts:
+        r = solve_section(y, z, d, separation, omega, wavenumber, rho=rho, g=g,
+                          n_panels=n_panels)
+        out.append((r.added_mass, r.radiation_damping, r.froude_krylov, r.diffraction))
+    return out
+
+
+def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = None,
+                   progress: bool = True) -> dict:
+    """Solve every station × draught and return the database as a dict of arrays and attrs."""
+    grid = grid or default_grid(hull)
+    nx, nd, nw, nk = len(hull.stations), grid.draught.size, grid.omega.size, grid.wavenumber.size
+    data = {
+        "added_mass": np.zeros((nx, nd, nw)),
+        "radiation_damping": np.zeros((nx, nd, nw)),
+        "froude_krylov": np.zeros((nx, nd, nk)),
+        "diffraction": np.zeros((nx, nd, nw, nk), complex),
+    }
+    tasks, where = [], []
+    for i in range(nx):
+        y, z = _contour(hull, i)
+        if np.all(y == 0.0):
+            continue          # zero-beam end station: nothing to solve
+        for j in range(nd):   # one task per section and draught: even load on the workers
+            tasks.append((y, z, grid.draught[j:j + 1], hull.separation, grid.omega,
+                          grid.wavenumber, hull.rho, hull.g, grid.n_panels))
+            where.append((i, j))
+    workers = workers or min(2, os.cpu_count() or 1)
+    t0 = time.perf_counter()
+    results = _map(tasks, workers, progress)
+    for (i, j), res in zip(where, results):
+        a, b, fk, fd = res[0]
+        data["added_mass"][i, j] = a
+        data["radiation_damping"][i, j] = b
+        data["froude_krylov"][i, j] = fk
+        data["diffraction"][i, j] = fd
+    for name, fn in (("waterline_beam", waterline_beam), ("section_area", section_area),
+                     ("section_centroid_z", section_centroid_z)):
+        data[name] = np.array([fn(st, grid.draught) for st in hull.stations])
+    x_file = np.array([st.x for st in hull.stations])
+    return {
+        "x": x_file - hull.lcg, "draught": grid.draught, "omega": grid.omega,
+        "wavenumber": grid.wavenumber, "data": data, "build_seconds": time.perf_counter() - t0,
+        "attrs": _attributes(hull, grid),
+    }
+
+
+def _map(tasks, workers, progress):
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(tasks), desc="sections x draughts", unit="section")
+    out = []
+    if workers <= 1:
+        for t in tasks:
+            out.append(_solve_task(t))
+            if bar:
+                bar.update()
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for r in pool.map(_solve_task, tasks, chunksize=4):
+                out.append(r)
+                if bar:
+                    bar.update()
+    if bar:
+        bar.close()
+    return out
+
+
+def _attributes(hull: Hull, grid: Grid) -> dict:
+    return {
+        "hull_name": hull.name, "n_hulls": hull.n_hulls, "separation": hull.separation,
+        "design_draught": hull.design_draught, "deck_height": hull.deck_height,
+        "wetdeck_height": -1.0 if hull.wetdeck_height is None else hull.wetdeck_height,
+        "mass": hull.mass, "lcg": hull.lcg, "vcg": hull.vcg,
+        "pitch_radius_of_gyration": hull.pitch_radius_of_gyration, "rho": hull.rho,
+        "g": hull.g, "max_froude_number": grid.max_froude_number,
+        "length": hull_length(hull), "n_panels": grid.n_panels,
+        "builder_version": __version__, "time_dependence": "exp(-i omega t)",
+        "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "Conventions": "CF-1.8 (partial)",
+        "title": f"Sectional hydrodynamic database of {hull.name}",
+    }
+
+
+_UNITS = {
+    "x": ("m", "station position relative to the centre of gravity, positive forward"),
+    "draught": ("m", "local waterline height above the baseline"),
+    "omega": ("rad/s", "encounter frequency of the 2D problems"),
+    "wavenumber": ("rad/m", "incident wave number"),
+    "added_mass": ("kg/m", "heave added mass a33 of the whole section"),
+    "radiation_damping": ("kg/(m s)", "heave radiation damping b33 of the whole section"),
+    "froude_krylov": ("N/m/m", "Froude-Krylov heave force per unit wave amplitude, whole section"),
+    "diffraction_re": ("N/m/m", "diffraction heave force per unit wave amplitude, real part"),
+    "diffraction_im": ("N/m/m", "diffraction heave force per unit wave amplitude, imaginary part"),
+    "waterline_beam": ("m", "waterline beam of one demi-hull"),
+    "section_area": ("m2", "submerged area of one demi-hull"),
+    "section_centroid_z": ("m", "height of the centroid of the submerged area above the baseline"),
+}
+
+_DIMS = {
+    "added_mass": ("x", "draught", "omega"),
+    "radiation_damping": ("x", "draught", "omega"),
+    "froude_krylov": ("x", "draught", "wavenumber"),
+    "diffraction_re": ("x", "draught", "omega", "wavenumber"),
+    "diffraction_im": ("x", "draught", "omega", "wavenumber"),
+    "waterline_beam": ("x", "draught"),
+    "section_area": ("x", "draught"),
+    "section_centroid_z": ("x", "draught"),
+}
+
+
+def write_database(db: dict, path) -> None:
+    """Write the database as NetCDF classic (64-bit offset), readable by scipy and xarray."""
+    variables = dict(db["data"])
+    fd = variables.pop("diffraction")
+    variables["diffraction_re"] = fd.real
+    variables["diffraction_im"] = fd.imag
+    tmp = f"{path}.part"
+    f = netcdf_file(tmp, "w", version=2)
+    try:
+        for key, value in db["attrs"].items():
+            setattr(f, key, value)
+        for axis in ("x", "draught", "omega", "wavenumber"):
+            f.createDimension(axis, db[axis].size)
+            v = f.createVariable(axis, "d", (axis,))
+            v[:] = db[axis]
+            v.units, v.long_name = _UNITS[axis]
+        for name, dims in _DIMS.items():
+            v = f.createVariable(name, "d", dims)
+            v[:] = variables[name]
+            v.units, v.long_name = _UNITS[name]
+    finally:
+        f.close()
+    os.replace(tmp, path)
