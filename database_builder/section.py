@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .green import log_panel_integrals, wave_panel_integrals
+from .hull import Station, wetted_contour
 
 
 class SectionGeometryError(ValueError):
@@ -91,31 +92,6 @@ class Panels:
         return Panels(-self.node_y, self.node_z, self.ia, self.ib, self.n_body)
 
 
-def wetted_polyline(y, z, draught):
-    """Part of the open polyline (y, z) below z = draught, with the waterline points inserted.
-
-    The polyline is one demi-hull contour (or a half section), each side single-valued in z, so
-    the wetted part is one connected piece between the first and the last crossing.
-    """
-    y = np.asarray(y, dtype=float)
-    z = np.asarray(z, dtype=float)
-    below = z < draught
-    if not below.any():
-        return np.empty(0), np.empty(0)
-    i0 = int(np.argmax(below))
-    i1 = int(len(z) - 1 - np.argmax(below[::-1]))
-    py, pz = list(y[i0:i1 + 1]), list(z[i0:i1 + 1])
-    if i0 > 0:  # crossing between i0-1 and i0
-        t = (draught - z[i0]) / (z[i0 - 1] - z[i0])
-        py.insert(0, y[i0] + t * (y[i0 - 1] - y[i0]))
-        pz.insert(0, draught)
-    if i1 < len(z) - 1:
-        t = (draught - z[i1]) / (z[i1 + 1] - z[i1])
-        py.append(y[i1] + t * (y[i1 + 1] - y[i1]))
-        pz.append(draught)
-    return np.array(py), np.array(pz)
-
-
 def _resample(py, pz, fractions, corner_angle=np.radians(15.0)):
     """Points at the given fractions of the arc length of the polyline (py, pz).
 
@@ -144,21 +120,18 @@ def panel_section(y, z, draught, separation, n_body=40, n_lid=None):
     be symmetric and only the half y ≥ 0 is panelled. Nodes cluster towards the waterline.
     Returns None for a dry section.
     """
-    y = np.asarray(y, dtype=float)
-    z = np.asarray(z, dtype=float)
     mono = separation <= 0.0
-    if mono:
-        keep = y >= 0.0
-        if not keep.any():
-            return None
-        first = int(np.argmax(keep))
-        if first > 0 and y[first] > 0.0:  # insert the point on y = 0
-            t = -y[first - 1] / (y[first] - y[first - 1])
-            y = np.concatenate([[0.0], y[first:]])
-            z = np.concatenate([[z[first - 1] + t * (z[first] - z[first - 1])], z[first:]])
+    wy, wz = wetted_contour(Station(0.0, y, z), draught)
+    if wy.size < 2 or np.all(wy == 0.0):
+        return None                         # dry, or a zero-beam end station
+    if mono:                                # keep the half y >= 0, from the keel point on y = 0
+        first = int(np.argmax(wy >= 0.0))
+        if wy[first] > 0.0:
+            t = -wy[first - 1] / (wy[first] - wy[first - 1])
+            wy = np.concatenate([[0.0], wy[first:]])
+            wz = np.concatenate([[wz[first - 1] + t * (wz[first] - wz[first - 1])], wz[first:]])
         else:
-            y, z = y[first:], z[first:]
-    wy, wz = wetted_polyline(y, z, draught)
+            wy, wz = wy[first:], wz[first:]
     if wy.size < 2:
         return None
     width = wy[-1] - wy[0] if not mono else wy[-1]
