@@ -128,36 +128,40 @@ def wave_panel_integrals(K, fy, fz, node_y, node_z, ia, ib, with_gradient=True):
     w_nodes = (fz + node_z[None, :]) + 1j * np.abs(fy - node_y[None, :])     # (M, Nn)
     P_nodes = exp_e1_plus_log(K * w_nodes)
     E_nodes = np.exp(K * w_nodes)
-    Pa, Pb = P_nodes[:, :, ia], P_nodes[:, :, ib]
-    Ea, Eb = E_nodes[:, :, ia], E_nodes[:, :, ib]
+
+    def pieces(P0, P1, E0, E1_, sgn, tyy, tzz):
+        """K·∫Q ds and K·∫e^{Kw} ds over a piece where y − ξ has the sign sgn."""
+        inv = 1.0 / (tzz - 1j * sgn * tyy)        # ds/dw; never 0 for a panel of finite length
+        return (P1 - P0) * inv, (E1_ - E0) * inv
 
     ya, yb = fy - ay[None, :], fy - by[None, :]          # y − ξ at both ends, (M, N)
     split = ya * yb < 0
-    # sign of y − ξ on a→m and on m→b; when not split, a→m is empty and takes the sign of m→b
-    sgn_b = np.where(split, -np.sign(ya), np.sign(fy - 0.5 * (ay + by)[None, :]))
-    sgn_a = np.where(split, np.sign(ya), sgn_b)
-    # one linear piece from a to b, unless split: then a→m and m→b with m on y = ξ
-    Pm, Em = Pa.copy(), Ea.copy()                         # m = a when not split
+    # sign of y − ξ on the panel (split panels are redone below; 1 there avoids a 0/0)
+    sgn = np.where(split, 1.0, np.sign(fy - 0.5 * (ay + by)[None, :]))
+    dQ, dE = pieces(P_nodes[:, :, ia], P_nodes[:, :, ib], E_nodes[:, :, ia], E_nodes[:, :, ib],
+                    sgn, ty[None, :], tz[None, :])
     if split.any():
+        # where y − ξ changes sign on the panel: a→m and m→b with m on y = ξ (w real there)
         i_f, j_p = np.nonzero(split)
         tau = ya[i_f, j_p] / (ya[i_f, j_p] - yb[i_f, j_p])
         mz = az[j_p] + tau * (bz[j_p] - az[j_p])
-        w_m = (fz[i_f, 0] + mz).astype(complex)           # y − ξ = 0 there: w real
-        Pm[:, i_f, j_p] = exp_e1_plus_log(K[:, :, 0] * w_m[None, :])
-        Em[:, i_f, j_p] = np.exp(K[:, :, 0] * w_m[None, :])
-
-    I_w = 0.0
-    J_y = 0.0
-    J_z = 0.0
-    for P0, P1, E0, E1_, sgn in ((Pa, Pm, Ea, Em, sgn_a), (Pm, Pb, Em, Eb, sgn_b)):
-        dwds = tz[None, :] - 1j * sgn * ty[None, :]      # d/ds of (z+η) + i sgn (y−ξ)
-        kd = K * dwds                                     # never 0 for a panel of finite length
-        int_Q = (P1 - P0) / kd
-        int_E = (E1_ - E0) / kd
-        I_w = I_w - 2 * int_Q.real - 2j * np.pi * int_E
-        if with_gradient:
-            J_z = J_z - 2 * K * int_Q.real - 2j * np.pi * K * int_E
-            J_y = J_y + 2 * K * sgn * (int_Q.imag + np.pi * int_E)
+        w_m = (fz[i_f, 0] + mz).astype(complex)
+        Km = K[:, :, 0]
+        Pm, Em = exp_e1_plus_log(Km * w_m[None, :]), np.exp(Km * w_m[None, :])
+        Pa, Pb = P_nodes[:, i_f, ia[j_p]], P_nodes[:, i_f, ib[j_p]]
+        Ea, Eb = E_nodes[:, i_f, ia[j_p]], E_nodes[:, i_f, ib[j_p]]
+        s_a = np.sign(ya[i_f, j_p])
+        q1, e1 = pieces(Pa, Pm, Ea, Em, s_a, ty[j_p], tz[j_p])
+        q2, e2 = pieces(Pm, Pb, Em, Eb, -s_a, ty[j_p], tz[j_p])
+        dQ[:, i_f, j_p] = q1 + q2
+        dE[:, i_f, j_p] = e1 + e2
+        # ∂/∂y needs the sign per piece: keep the two pieces' y-parts apart
+        y_part = (s_a * (q1.imag + np.pi * e1) - s_a * (q2.imag + np.pi * e2))
+    I_w = (-2.0 * dQ.real - 2j * np.pi * dE) / K
     if not with_gradient:
         return I_w, None, None
+    J_z = -2.0 * dQ.real - 2j * np.pi * dE
+    J_y = 2.0 * sgn * (dQ.imag + np.pi * dE)
+    if split.any():
+        J_y[:, i_f, j_p] = 2.0 * y_part
     return I_w, J_y, J_z

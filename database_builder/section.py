@@ -300,8 +300,18 @@ def solve_section(y, z, draught, separation, omega, wavenumber=(), rho=1025.0, g
     if coarse is None:
         return fine
 
+    # Extrapolate only where both densities are in the asymptotic range: near a sharp gap
+    # resonance the two resonance peaks sit at slightly different frequencies, and 2f − f_c
+    # would be meaningless there; keep the fine result at those frequencies.
+    scale_a = np.abs(fine.added_mass).max() + 1e-300
+    scale_b = np.abs(fine.radiation_damping).max() + 1e-300
+    asymptotic = ((np.abs(fine.added_mass - coarse.added_mass) <= 0.05 * scale_a)
+                  & (np.abs(fine.radiation_damping - coarse.radiation_damping)
+                     <= 0.05 * np.abs(fine.radiation_damping) + 0.01 * scale_b))
+
     def rich(a, b):
-        return 2.0 * a - b
+        w = asymptotic.reshape((-1,) + (1,) * (np.ndim(a) - 1))
+        return np.where(w, 2.0 * a - b, a)
 
     return SectionResult(omega, wavenumber, rich(fine.added_mass, coarse.added_mass),
                          rich(fine.radiation_damping, coarse.radiation_damping),
@@ -327,11 +337,11 @@ def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_
     rhs[:, :nb, 0] = nz
     rhs[:, :nb, 1:] = (1j * omega0[:, None] * e_k * nz[None, :]).T[None]
     sigma = np.linalg.solve(A, rhs)
-    phi = np.einsum("fij,fjr->fir", pot[:, :nb], sigma)      # potentials on the body
+    phi = pot[:, :nb] @ sigma                                # potentials on the body
     weight = 2.0 * L * nz                                     # both halves of the section
     phi3 = phi[:, :, 0]
     c3 = -rho * phi3 @ weight
-    f_d = -1j * rho * omega[:, None] * np.einsum("fir,i->fr", phi[:, :, 1:], weight)
+    f_d = -1j * rho * omega[:, None] * (weight @ phi[:, :, 1:])
     # Haskind/STF through the heave potential: ∫φ7 n_z = −∫φ3 ∂φ0/∂n = iω0 ∫φ3 e^{kz} n_z
     f_d_h = rho * omega[:, None] * omega0[None, :] * np.einsum("fi,ki->fk", phi3,
                                                               e_k * weight[None, :])
