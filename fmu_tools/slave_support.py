@@ -1,0 +1,690 @@
+"""Runtime support for pythonfmu slaves: one variable table, guarded FMI entry points, full state.
+
+This module is shipped inside every FMU (it only needs the standard library, ``pythonfmu`` and,
+for serialising numpy arrays in FMU states, ``numpy`` if the state contains arrays).
+
+Why a guarded base class: pythonfmu 0.7.0's C++ runtime turns *any* Python exception that escapes
+an FMI entry point into ``fmi2Fatal`` and, in doing so, releases the Python slave object while
+keeping a dangling pointer to it (``handle_py_exception`` calls ``cleanPyObject``), so the next FMI
+call on that instance and ``fmi2FreeInstance`` are use-after-free / double-free: a host crash,
+often only at exit.  The base class therefore never lets an exception escape; errors are logged
+with the variable name and allowed range, the instance goes into an error state, and the status is
+reported to the host as
+
+* ``fmi2Error`` when the FMU contains the status shim of :mod:`fmu_tools.build` (default on
+  Linux), via :func:`report_status`;
+* otherwise ``fmi2Discard`` for ``fmi2DoStep`` (``do_step`` returns False) and ``fmi2OK`` plus an
+  error log message for the other calls (the only statuses the stock pythonfmu binary can return
+  without the crash described above).
+
+See docs/fmu_hosts.md for the details.
+"""
+from __future__ import annotations
+
+import base64
+import copy
+import ctypes
+import json
+import math
+import os
+import sys
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar, Iterable, Optional, Sequence
+
+from pythonfmu import Fmi2Slave
+from pythonfmu.enums import Fmi2Causality, Fmi2Initial, Fmi2Status, Fmi2Variability
+from pythonfmu.variables import Boolean, Integer, Real, String
+
+__all__ = [
+    "FmuVariable",
+    "GuardedSlave",
+    "protect_slave_module",
+    "ModelError",
+    "report_status",
+    "state_to_bytes",
+    "state_from_bytes",
+]
+
+_VARIABLE_CLASSES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
+
+
+@dataclass(frozen=True)
+class FmuVariable:
+    """One FMU variable: the single source of the slave's registration and of the modelDescription.
+
+    ``min``/``max`` are inclusive bounds written to the modelDescription; ``min_exclusive`` /
+    ``max_exclusive`` make the *check* strict (e.g. "must be > 0") while the XML keeps the bound.
+    ``attr`` is the Python attribute holding the value (default: the name with '.' -> '_').
+    ``depends_on`` (outputs only) lists the input names the output depends on directly in the same
+    communication step (``()`` = no direct feed-through; ``None`` = not declared, i.e. all).
+    """
+
+    name: str
+    causality: str  # parameter | calculatedParameter | input | output | local
+    variability: str  # constant | fixed | tunable | discrete | continuous
+    description: str
+    unit: Optional[str] = None
+    start: Any = None
+    type: str = "Real"
+    initial: Optional[str] = None  # exact | approx | calculated (None = FMI default)
+    min: Optional[float] = None
+    max: Optional[float] = None
+    min_exclusive: bool = False
+    max_exclusive: bool = False
+    nominal: Optional[float] = None
+    display_unit: Optional[str] = None
+    attr: Optional[str] = None
+    depends_on: Optional[tuple] = None
+    choices: Optional[tuple] = None  # allowed values (String / Integer enumerations)
+
+    @property
+    def attribute(self) -> str:
+        return self.attr or self.name.replace(".", "_")
+
+    def allowed_range(self) -> str:
+        lo = "(" if self.min_exclusive or self.min is None else "["
+        hi = ")" if self.max_exclusive or self.max is None else "]"
+        a = "-inf" if self.min is None else f"{self.min:g}"
+        b = "inf" if self.max is None else f"{self.max:g}"
+        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
+        return f"{lo}{a}, {b}{hi}{unit}"
+
+    def check(self, value) -> Optional[str]:
+        """Return an error message if ``value`` is not allowed for this variable, else None."""
+        if self.choices is not None and value not in self.choices:
+            return (f"{self.name} = {value!r} is not allowed; allowed values: "
+                    f"{', '.join(repr(c) for c in self.choices)}")
+        if self.type == "Real":
+            try:
+                x = float(value)
+            except (TypeError, ValueError):
+                return f"{self.name}: value {value!r} is not a real number"
+            if not math.isfinite(x):
+                return f"{self.name} = {x!r} is not finite; allowed range {self.allowed_range()}"
+        elif self.type == "Integer":
+            x = value
+        else:
+            return None
+        bad = False
+        if self.min is not None:
+            bad |= x < self.min or (self.min_exclusive and x == self.min)
+        if self.max is not None:
+            bad |= x > self.max or (self.max_exclusive and x == self.max)
+        if bad:
+            return f"{self.name} = {x!r} is outside the allowed range {self.allowed_range()}"
+        return None
+
+
+class ModelError(Exception):
+    """Raised by model code for an invalid request; becomes fmi2Error with the message."""
+
+
+# --------------------------------------------------------------------------------------------
+# Status bridge to the C shim (fmu_tools/c_shim/fmi2_status_shim.c)
+# --------------------------------------------------------------------------------------------
+_SHIM_LOCK = threading.Lock()
+_SHIM_FUNCS: dict = {}
+
+
+def _shim_report_function(resources: Optional[str]):
+    """The shim's ``fmu_tools_shim_report_status(int)`` or None if the FMU has no shim."""
+    if not resources:
+        return None
+    with _SHIM_LOCK:
+        if resources in _SHIM_FUNCS:
+            return _SHIM_FUNCS[resources]
+        func = None
+        try:
+            config = Path(resources) / "fmu_tools_shim.txt"
+            if config.is_file() and sys.platform.startswith("linux"):
+                entries = dict(line.split("=", 1) for line in config.read_text().splitlines()
+                               if "=" in line)
+                lib_path = Path(resources).parent / "binaries" / "linux64" / entries["shim"]
+                mode = os.RTLD_NOW | os.RTLD_NOLOAD  # the host has loaded it: same handle
+                lib = ctypes.CDLL(str(lib_path), mode=mode)
+                func = lib.fmu_tools_shim_report_status
+                func.argtypes = [ctypes.c_int]
+                func.restype = None
+        except Exception:  # noqa: BLE001 - the bridge is optional (no shim: Discard / OK+log)
+            func = None
+        _SHIM_FUNCS[resources] = func
+        return func
+
+
+def report_status(resources: Optional[str], status: int) -> bool:
+    """Tell the C shim that the FMI call in progress on this thread ends with ``status``.
+
+    Returns False when there is no shim (the caller then falls back to Discard / OK+log).
+    """
+    func = _shim_report_function(resources)
+    if func is None:
+        return False
+    func(int(status))
+    return True
+
+
+# --------------------------------------------------------------------------------------------
+# pythonfmu 0.7.0 reference-count bug compensation
+# --------------------------------------------------------------------------------------------
+_REFCOUNT_RESERVE = 64
+
+
+def _incref(obj, n: int = 1):
+    for _ in range(n):
+        ctypes.pythonapi.Py_IncRef(ctypes.py_object(obj))
+
+
+def protect_slave_module(module_globals: dict, reserve: int = _REFCOUNT_RESERVE):
+    """Call ``protect_slave_module(globals())`` at the top of a slave *script* that does not
+    define its slave class itself (e.g. ``from fmu_src.slave import CatamaranSlave``).
+
+    Such a module's ``__dict__`` is referenced only by the module object, and pythonfmu 0.7.0's
+    ``findClass`` releases a reference it does not own before any slave code runs: the dict would
+    be freed during the first ``fmi2Instantiate`` (segmentation fault).  A reserve of references
+    taken at import time, topped up by every instance (see :func:`_compensate_findclass_decref`),
+    prevents that.  Scripts that define the slave class need not call it (their functions hold
+    references to the dict), but it does no harm.
+    """
+    if os.environ.get("FMU_TOOLS_NO_REFCOUNT_FIX") or \
+            module_globals.get("__fmu_tools_protected__"):
+        return  # (pythonfmu re-executes the script at every instantiation)
+    _incref(module_globals, reserve)
+    module_globals["__fmu_tools_protected__"] = True
+
+
+def _compensate_findclass_decref(resources: Optional[str]) -> bool:
+    """Add back the reference that pythonfmu 0.7.0 steals from the slave module's ``__dict__``.
+
+    ``findClass`` in pythonfmu-export (PySlaveInstance.cpp) does ``Py_DECREF(pGlobals)`` on the
+    *borrowed* reference returned by ``PyModule_GetDict``, once per ``fmi2Instantiate``.  (It also
+    re-executes the script into a temporary namespace, which leaks the objects it creates; for a
+    script that defines its slave class the leaked functions hold ~15 references to the dict per
+    instantiation, which hides the bug, but a thin script importing its class from elsewhere
+    crashes at the second instantiation or at exit.)  One permanent extra reference per
+    instantiation balances the steal, and a reserve keeps the count away from zero between the
+    steal and this compensation (over-compensation only leaks the dict at exit: harmless).
+    """
+    if not resources or os.environ.get("FMU_TOOLS_NO_REFCOUNT_FIX"):
+        return False
+    try:
+        module_name = (Path(resources) / "slavemodule.txt").read_text().splitlines()[0].strip()
+    except (OSError, IndexError):
+        return False
+    module = sys.modules.get(module_name)
+    if module is None:
+        return False
+    d = module.__dict__
+    _incref(d, 1)
+    count = sys.getrefcount(d)
+    if count < _REFCOUNT_RESERVE:
+        _incref(d, _REFCOUNT_RESERVE - count)
+    return True
+
+
+# --------------------------------------------------------------------------------------------
+# pythonfmu 0.7.0 exit-order bug work-around (heap corruption at process exit)
+# --------------------------------------------------------------------------------------------
+_EXIT_FIX_LOCK = threading.Lock()
+_EXIT_FIXED: dict = {}
+
+
+def _install_exit_fix(resources: Optional[str]) -> bool:
+    """Make the process exit clean with pythonfmu 0.7.0's binary (Linux).
+
+    The binary keeps the interpreter owner in a namespace-scope ``std::shared_ptr<PyState>
+    pyState`` and *also* resets it from an ``__attribute__((destructor)) onLibraryUnload()``.
+    The library has STB_GNU_UNIQUE symbols (libstdc++ regex/shared_ptr statics), so glibc never
+    unloads it on ``dlclose``: both run at ``exit()``, in the wrong order - first the C++ static
+    destructor (registered with ``__cxa_atexit`` when the library was loaded), then, from
+    ``_dl_fini``, ``onLibraryUnload`` assigns to the destroyed shared_ptr and releases its
+    control block a second time.  The heap is corrupted and the next ``free`` at exit aborts
+    (e.g. "free(): corrupted unsorted chunks" in libgfortran's destructor).
+
+    Work-around: register ``finalizePythonInterpreter`` (exported by the binary) with
+    ``__cxa_atexit`` *after* the library is loaded, so that it runs first: the shared_ptr is
+    reset once, properly (``Py_Finalize`` on pythonfmu's worker thread when pythonfmu started the
+    interpreter), and the later destructor and ``onLibraryUnload`` see an empty pointer.  The
+    library is pinned with RTLD_NODELETE so the registered address stays valid.
+    """
+    if not resources or not sys.platform.startswith("linux") or \
+            os.environ.get("FMU_TOOLS_NO_EXIT_FIX"):
+        return False
+    bindir = Path(resources).parent / "binaries" / "linux64"
+    done = False
+    with _EXIT_FIX_LOCK:
+        for lib_path in sorted(bindir.glob("*.so")):
+            key = str(lib_path.resolve())
+            if key in _EXIT_FIXED:
+                done = done or _EXIT_FIXED[key]
+                continue
+            ok = False
+            try:
+                mode = os.RTLD_NOW | os.RTLD_NOLOAD | os.RTLD_NODELETE
+                lib = ctypes.CDLL(key, mode=mode)  # only if already loaded (never loads it)
+                func = getattr(lib, "finalizePythonInterpreter", None)
+                if func is not None:
+                    libc = ctypes.CDLL(None)
+                    libc.__cxa_atexit.argtypes = [ctypes.c_void_p, ctypes.c_void_p,
+                                                  ctypes.c_void_p]
+                    libc.__cxa_atexit.restype = ctypes.c_int
+                    address = ctypes.cast(func, ctypes.c_void_p).value
+                    ok = libc.__cxa_atexit(address, None, None) == 0
+            except (OSError, AttributeError):
+                ok = False
+            _EXIT_FIXED[key] = ok
+            done = done or ok
+    return done
+
+
+# --------------------------------------------------------------------------------------------
+# State (de)serialisation: exact, pickle-free
+# --------------------------------------------------------------------------------------------
+def _encode(obj):
+    try:
+        import numpy as np  # noqa: PLC0415
+    except ImportError:  # pragma: no cover
+        np = None
+    if np is not None and isinstance(obj, np.ndarray):
+        data = np.ascontiguousarray(obj)
+        return {"__ndarray__": base64.b64encode(data.tobytes()).decode("ascii"),
+                "dtype": data.dtype.str, "shape": list(data.shape)}
+    if np is not None and isinstance(obj, np.generic):
+        return _encode(obj.item())
+    if isinstance(obj, float):
+        if math.isfinite(obj):
+            return obj
+        return {"__float__": repr(obj)}
+    if isinstance(obj, (bytes, bytearray)):
+        return {"__bytes__": base64.b64encode(bytes(obj)).decode("ascii")}
+    if isinstance(obj, dict):
+        if not all(isinstance(k, str) for k in obj):
+            return {"__dict_items__": [[_encode(k), _encode(v)] for k, v in obj.items()]}
+        return {k: _encode(v) for k, v in obj.items()}
+    if isinstance(obj, tuple):
+        return {"__tuple__": [_encode(v) for v in obj]}
+    if isinstance(obj, list):
+        return [_encode(v) for v in obj]
+    if obj is None or isinstance(obj, (bool, int, str)):
+        return obj
+    raise TypeError(f"cannot serialise FMU state entry of type {type(obj).__name__}")
+
+
+def _decode(obj):
+    if isinstance(obj, list):
+        return [_decode(v) for v in obj]
+    if isinstance(obj, dict):
+        if "__ndarray__" in obj:
+            import numpy as np  # noqa: PLC0415
+            raw = base64.b64decode(obj["__ndarray__"])
+            return np.frombuffer(raw, dtype=np.dtype(obj["dtype"])).reshape(obj["shape"]).copy()
+        if "__float__" in obj:
+            return float(obj["__float__"])
+        if "__bytes__" in obj:
+            return base64.b64decode(obj["__bytes__"])
+        if "__tuple__" in obj:
+            return tuple(_decode(v) for v in obj["__tuple__"])
+        if "__dict_items__" in obj:
+            return {_decode(k): _decode(v) for k, v in obj["__dict_items__"]}
+        return {k: _decode(v) for k, v in obj.items()}
+    return obj
+
+
+_STATE_MAGIC = "fmu_tools-state-1"
+
+
+def state_to_bytes(state: dict) -> bytes:
+    """Exact (floats via repr), portable, pickle-free serialisation of an FMU state dict."""
+    return json.dumps({"magic": _STATE_MAGIC, "state": _encode(state)},
+                      separators=(",", ":"), allow_nan=False).encode("utf-8")
+
+
+def state_from_bytes(data: bytes) -> dict:
+    doc = json.loads(bytes(data).decode("utf-8"))
+    if not isinstance(doc, dict) or doc.get("magic") != _STATE_MAGIC:
+        raise ValueError("not a serialized FMU state of this FMU")
+    return _decode(doc["state"])
+
+
+def fast_copy(obj):
+    """Copy of plain state data: immutable scalars shared, containers and arrays copied."""
+    if obj is None or isinstance(obj, (bool, int, float, str, bytes, complex)):
+        return obj
+    if isinstance(obj, dict):
+        return {k: fast_copy(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [fast_copy(v) for v in obj]
+    if isinstance(obj, tuple):
+        return tuple(fast_copy(v) for v in obj)
+    copier = getattr(obj, "copy", None)  # numpy arrays and scalars
+    if callable(copier) and type(obj).__module__ == "numpy":
+        return copier()
+    return copy.deepcopy(obj)
+
+
+# --------------------------------------------------------------------------------------------
+# The guarded slave base class
+# --------------------------------------------------------------------------------------------
+class GuardedSlave(Fmi2Slave):
+    """Fmi2Slave whose FMI entry points never raise, with table-driven variables and full state.
+
+    Subclasses define ``VARIABLES`` (a sequence of :class:`FmuVariable`) and implement
+
+    * ``model_initialize(self)``   - build the model from the parameters (exit initialisation);
+    * ``model_step(self, t, dt)``  - advance by ``dt`` and update the output attributes;
+    * ``model_get_state(self)`` / ``model_set_state(self, s)`` - the model's *full* internal state
+      (anything not held in table variables), as plain Python / numpy data;
+    * optionally ``model_check_parameters(self) -> list[str]`` for cross-parameter checks and
+      ``model_parameters_changed(self, names)`` for tunable parameters set after initialisation.
+
+    Raise :class:`ModelError` (or any exception) from these for an invalid request: it becomes an
+    error status with the message in the log; the state is rolled back to before the call.
+    """
+
+    VARIABLES: ClassVar[Sequence[FmuVariable]] = ()
+    #: largest communication step accepted (s); larger -> error (subclasses may override)
+    MAX_COMMUNICATION_STEP: ClassVar[float] = 1.0e3
+    #: relative tolerance on currentCommunicationPoint == internal time
+    TIME_TOLERANCE: ClassVar[float] = 1.0e-9
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._findclass_compensated = _compensate_findclass_decref(self.resources)
+        self._exit_fix_installed = _install_exit_fix(self.resources)
+        type(self)._class_resources = self.resources  # for the class-level (de)serialisers
+        self._table = {}
+        self._table_by_name = {}
+        self._error: Optional[str] = None
+        self._initialized = False
+        self._model_built = False
+        self._in_init_mode = False
+        self.fmu_time = 0.0            # time of the last communication point (s)
+        self.fmu_start_time = 0.0
+        self.fmu_stop_time: Optional[float] = None
+        for var in self.VARIABLES:
+            self._register_table_variable(var)
+        self._guard("fmi2Instantiate", self.model_setup)
+
+    # ---------------------------------------------------------------- registration
+    def _register_table_variable(self, var: FmuVariable):
+        attr = var.attribute
+        if attr in self.__dict__ or hasattr(type(self), attr):
+            raise ValueError(f"FMU variable {var.name!r}: attribute {attr!r} is already used by "
+                             f"the slave class; rename it or give attr=")
+        default = {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}[var.type]
+        setattr(self, attr, default if var.start is None else var.start)
+        cls = _VARIABLE_CLASSES[var.type]
+        kwargs = dict(causality=Fmi2Causality[var.causality], description=var.description)
+        if var.variability:
+            kwargs["variability"] = Fmi2Variability[var.variability]
+        if var.initial:
+            kwargs["initial"] = Fmi2Initial[var.initial]
+        setter = None
+        if var.variability != "constant":
+            def setter(value, _attr=attr):
+                setattr(self, _attr, value)
+        pv = cls(var.name, getter=lambda _attr=attr: getattr(self, _attr), setter=setter, **kwargs)
+        self.register_variable(pv, nested=False)
+        self._table[pv.value_reference] = var
+        self._table_by_name[var.name] = var
+
+    # ---------------------------------------------------------------- error handling
+    def fail(self, message: str, status: Fmi2Status = Fmi2Status.error) -> bool:
+        """Log ``message`` as an error, enter the error state, report the status. Returns False."""
+        if status >= Fmi2Status.error:
+            self._error = message
+        self.log(message, status)
+        report_status(self.resources, int(status))
+        return False
+
+    def warn(self, message: str):
+        self.log(message, Fmi2Status.warning)
+        report_status(self.resources, int(Fmi2Status.warning))
+
+    def _guard(self, what: str, func, *args, default=None):
+        try:
+            return func(*args)
+        except Exception as exc:  # noqa: BLE001 - nothing may escape to the C++ layer
+            self.fail(f"{what}: {type(exc).__name__}: {exc}")
+            return default
+
+    # ---------------------------------------------------------------- hooks (override)
+    def model_setup(self):
+        """Called at instantiation (do not override ``__init__``): open resources, etc."""
+
+    def model_initialize(self):
+        pass
+
+    def model_step(self, t: float, dt: float):
+        raise NotImplementedError
+
+    def model_get_state(self) -> dict:
+        return {}
+
+    def model_set_state(self, state: dict):
+        pass
+
+    def model_check_parameters(self) -> list:
+        return []
+
+    def model_parameters_changed(self, names: list):
+        pass
+
+    def output_attributes(self) -> list:
+        return [v.attribute for v in self.VARIABLES if v.causality == "output" and v.type == "Real"]
+
+    # ---------------------------------------------------------------- parameter checks
+    def check_parameters(self) -> list:
+        problems = []
+        for var in self.VARIABLES:
+            if var.causality in ("parameter", "input"):
+                msg = var.check(getattr(self, var.attribute))
+                if msg:
+                    problems.append(msg)
+        if not problems:
+            problems.extend(self.model_check_parameters())
+        return problems
+
+    # ---------------------------------------------------------------- FMI entry points
+    def setup_experiment(self, start_time: float, stop_time=None, tolerance=None):
+        def run():
+            self.fmu_start_time = float(start_time)
+            self.fmu_time = float(start_time)
+            if stop_time is not None:
+                self.fmu_stop_time = float(stop_time)
+        self._guard("fmi2SetupExperiment", run)
+
+    def enter_initialization_mode(self):
+        self._in_init_mode = True
+
+    def exit_initialization_mode(self):
+        def run():
+            self._in_init_mode = False
+            problems = self.check_parameters()
+            if problems:
+                self.fail("invalid parameters: " + "; ".join(problems))
+                return
+            self.model_initialize()
+            self._model_built = True
+            bad = self._non_finite_outputs()
+            if bad:
+                self.fail(f"initialisation produced non-finite outputs: {', '.join(bad)}")
+                return
+            self._initialized = True
+        self._guard("fmi2ExitInitializationMode", run)
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        try:
+            return self._do_step(current_time, step_size)
+        except Exception as exc:  # noqa: BLE001
+            return self.fail(f"fmi2DoStep: {type(exc).__name__}: {exc}")
+
+    def _do_step(self, t: float, dt: float) -> bool:
+        if self._error is not None:
+            return self.fail(f"fmi2DoStep refused: the instance is in the error state "
+                             f"({self._error}); restore a state with fmi2SetFMUstate or reset it")
+        if not self._initialized:
+            return self.fail("fmi2DoStep called before a successful fmi2ExitInitializationMode")
+        if not (math.isfinite(step_size := float(dt)) and step_size > 0.0):
+            return self.fail(f"communicationStepSize = {dt!r} is invalid: it must be > 0 and "
+                             f"<= {self.MAX_COMMUNICATION_STEP:g} s")
+        if step_size > self.MAX_COMMUNICATION_STEP:
+            return self.fail(f"communicationStepSize = {dt!r} s is too large: allowed range "
+                             f"(0, {self.MAX_COMMUNICATION_STEP:g}] s")
+        tol = self.TIME_TOLERANCE * max(1.0, abs(self.fmu_time))
+        if not math.isfinite(t) or abs(t - self.fmu_time) > tol:
+            return self.fail(f"currentCommunicationPoint = {t!r} differs from the FMU time "
+                             f"{self.fmu_time!r}")
+        snapshot = self._snapshot()
+        try:
+            self.model_step(self.fmu_time, step_size)
+        except Exception as exc:  # noqa: BLE001
+            self._restore(snapshot, keep_error=False)
+            return self.fail(f"step from t = {t!r} s by {dt!r} s failed: {exc}")
+        bad = self._non_finite_outputs()
+        if bad:
+            self._restore(snapshot, keep_error=False)
+            return self.fail(f"step from t = {t!r} s by {dt!r} s produced non-finite outputs "
+                             f"({', '.join(bad)}); outputs kept at t = {t!r} s")
+        self.fmu_time = t + step_size
+        return True
+
+    def _non_finite_outputs(self) -> list:
+        bad = []
+        for attr in self.output_attributes():
+            value = getattr(self, attr)
+            try:
+                if not math.isfinite(float(value)):
+                    bad.append(attr)
+            except (TypeError, ValueError):
+                bad.append(attr)
+        return bad
+
+    def terminate(self):
+        pass
+
+    # ---------------------------------------------------------------- getters / setters
+    def get_real(self, vrs):
+        return self._guard("fmi2GetReal", super().get_real, vrs,
+                           default=[0.0] * len(vrs))
+
+    def get_integer(self, vrs):
+        return self._guard("fmi2GetInteger", super().get_integer, vrs, default=[0] * len(vrs))
+
+    def get_boolean(self, vrs):
+        return self._guard("fmi2GetBoolean", super().get_boolean, vrs,
+                           default=[False] * len(vrs))
+
+    def get_string(self, vrs):
+        return self._guard("fmi2GetString", super().get_string, vrs, default=[""] * len(vrs))
+
+    def _set(self, fmi_name: str, vrs, values, expected_type: str):
+        changed = []
+        for vr, value in zip(vrs, values):
+            var = self._table.get(vr)
+            if var is None or var.type != expected_type:
+                self.fail(f"{fmi_name}: value reference {vr} is not a {expected_type} variable "
+                          f"of this FMU")
+                continue
+            if var.causality not in ("parameter", "input"):
+                self.fail(f"{fmi_name}: {var.name} has causality {var.causality} and cannot "
+                          f"be set")
+                continue
+            if var.causality == "parameter" and var.variability == "fixed" and self._initialized:
+                self.fail(f"{fmi_name}: {var.name} is a fixed parameter and cannot be changed "
+                          f"after initialisation")
+                continue
+            msg = var.check(value)
+            if msg:
+                self.fail(f"{fmi_name}: {msg}; value rejected")
+                continue
+            self.vars[vr].setter(value)
+            if var.causality == "parameter":
+                changed.append(var.name)
+        if changed and self._initialized:
+            problems = self.check_parameters()
+            if problems:
+                self.fail("invalid parameters: " + "; ".join(problems))
+            else:
+                self.model_parameters_changed(changed)
+
+    def set_real(self, vrs, values):
+        self._guard("fmi2SetReal", self._set, "fmi2SetReal", vrs, [float(v) for v in values],
+                    "Real")
+
+    def set_integer(self, vrs, values):
+        self._guard("fmi2SetInteger", self._set, "fmi2SetInteger", vrs, list(values), "Integer")
+
+    def set_boolean(self, vrs, values):
+        self._guard("fmi2SetBoolean", self._set, "fmi2SetBoolean", vrs, list(values), "Boolean")
+
+    def set_string(self, vrs, values):
+        self._guard("fmi2SetString", self._set, "fmi2SetString", vrs, list(values), "String")
+
+    # ---------------------------------------------------------------- FMU state
+    def _snapshot(self) -> dict:
+        return {
+            "variables": {v.attribute: fast_copy(getattr(self, v.attribute))
+                          for v in self.VARIABLES if v.variability != "constant"},
+            "model": fast_copy(self.model_get_state()),
+            "time": self.fmu_time,
+            "start_time": self.fmu_start_time,
+            "stop_time": self.fmu_stop_time,
+            "initialized": self._initialized,
+            "error": self._error,
+        }
+
+    def _parameter_values(self) -> dict:
+        return {v.attribute: getattr(self, v.attribute) for v in self.VARIABLES
+                if v.causality in ("parameter", "calculatedParameter")}
+
+    def _restore(self, snap: dict, keep_error: bool = False):
+        snap = fast_copy(snap)
+        before = self._parameter_values()
+        for attr, value in snap["variables"].items():
+            setattr(self, attr, value)
+        self.fmu_time = snap["time"]
+        self.fmu_start_time = snap["start_time"]
+        self.fmu_stop_time = snap["stop_time"]
+        self._initialized = snap["initialized"]
+        if not keep_error:
+            self._error = snap["error"]
+        if snap["initialized"] and (self._parameter_values() != before or not self._model_built):
+            self.model_initialize()           # rebuild the model for the restored parameters
+            self._model_built = True
+        self.model_set_state(snap["model"])
+        for attr, value in snap["variables"].items():   # outputs as they were at the save
+            setattr(self, attr, value)
+    def _get_fmu_state(self):
+        try:
+            return self._snapshot()
+        except Exception as exc:  # noqa: BLE001
+            self.fail(f"fmi2GetFMUstate: {type(exc).__name__}: {exc}")
+            return {"__invalid__": str(exc)}
+
+    def _set_fmu_state(self, state):
+        try:
+            if not isinstance(state, dict) or "__invalid__" in state or "variables" not in state:
+                reason = state.get("__invalid__") if isinstance(state, dict) else None
+                self.fail(f"fmi2SetFMUstate: invalid FMU state ({reason or 'unknown format'})")
+                return
+            self._restore(state)
+        except Exception as exc:  # noqa: BLE001
+            self.fail(f"fmi2SetFMUstate: {type(exc).__name__}: {exc}")
+
+    @classmethod
+    def _fmu_state_to_bytes(cls, state) -> bytes:
+        try:
+            return state_to_bytes(state)
+        except Exception as exc:  # noqa: BLE001
+            report_status(getattr(cls, "_class_resources", None), int(Fmi2Status.error))
+            return state_to_bytes({"__invalid__": f"serialisation failed: {exc}"})
+
+    @classmethod
+    def _fmu_state_from_bytes(cls, data: bytes):
+        try:
+            return state_from_bytes(data)
+        except Exception as exc:  # noqa: BLE001
+            report_status(getattr(cls, "_class_resources", None), int(Fmi2Status.error))
+            return {"__invalid__": f"deserialisation failed: {type(exc).__name__}: {exc}"}
