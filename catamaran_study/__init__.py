@@ -1,0 +1,1 @@
+"""Sweeps, steady-state extraction and the validation report."""
