@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fmu_tools.slave_support import FmuVariable, GuardedSlave, ModelError
+from fmu_src.fmi_slave import FmuVariable, GuardedSlave, ModelError
 
 
 class DemoModel:

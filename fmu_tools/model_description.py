@@ -4,7 +4,7 @@ pythonfmu 0.7.0 writes no units (its ``ScalarVariable`` has no unit attribute an
 ``UnitDefinitions`` support), no ``InitialUnknowns`` (so fmpy reports "ModelStructure/
 InitialUnknowns does not contain the expected set of variables"), no output dependencies, and
 ``canGetAndSetFMUstate`` / ``canSerializeFMUstate`` false unless asked.  This module rewrites the
-modelDescription from the slave's variable table (:class:`fmu_tools.slave_support.FmuVariable`),
+modelDescription from the slave's variable table (:class:`fmu_src.fmi_slave.FmuVariable`),
 so that the metadata is written once, in the slave:
 
 * ``UnitDefinitions`` with the SI base-unit exponents of every unit used (parsed from the unit

@@ -1,7 +1,7 @@
 """A second, tiny co-simulation FMU: ride control feeding back a force and moment.
 
     heave_force  = -heave_gain * heave_velocity
-    pitch_moment = -pitch_gain * pitch_rate
+    pitch_moment = -pitch_gain * pitch_velocity
 
 The outputs are updated in ``fmi2DoStep`` from the inputs held at the start of the step (and at
 initialisation from the inputs' start values), so they do not depend directly on the inputs within
@@ -9,18 +9,18 @@ one communication point (``depends_on=()``): no algebraic loop for the master.
 """
 from __future__ import annotations
 
-from fmu_tools.slave_support import FmuVariable, GuardedSlave
+from fmu_src.fmi_slave import FmuVariable, GuardedSlave
 
 VARIABLES = (
     FmuVariable("heave_gain", "parameter", "tunable",
-                "Heave damping gain c of heave_force = -c * heave_velocity", unit="N.s/m",
+                "Heave damping gain c3 of heave_force = -c3 * heave_velocity", unit="N.s/m",
                 start=5.0, min=0.0),
     FmuVariable("pitch_gain", "parameter", "tunable",
-                "Pitch damping gain of pitch_moment = -gain * pitch_rate", unit="N.m.s/rad",
+                "Pitch damping gain c5 of pitch_moment = -c5 * pitch_velocity", unit="N.m.s/rad",
                 start=0.0, min=0.0),
     FmuVariable("heave_velocity", "input", "continuous", "Measured heave velocity, positive up",
                 unit="m/s", start=0.0),
-    FmuVariable("pitch_rate", "input", "continuous", "Measured pitch rate, positive bow down",
+    FmuVariable("pitch_velocity", "input", "continuous", "Measured pitch velocity (rate), positive bow down",
                 unit="rad/s", start=0.0),
     FmuVariable("heave_force", "output", "continuous",
                 "Control heave force on the hull, positive up", unit="N", depends_on=()),
@@ -44,4 +44,4 @@ class RideControl(GuardedSlave):
 
     def _update(self):
         self.heave_force = -self.heave_gain * self.heave_velocity
-        self.pitch_moment = -self.pitch_gain * self.pitch_rate
+        self.pitch_moment = -self.pitch_gain * self.pitch_velocity

@@ -48,7 +48,7 @@ def demo_reference(params: dict, dt: float, n: int, force=None):
 
 TARGET = dict(
     script=ROOT / "fmu_tools" / "demo_slave.py",
-    packages=[ROOT / "fmu_tools"],
+    packages=[ROOT / "fmu_tools", ROOT / "fmu_src"],
     model="DemoOscillator",
     variables=DEMO_VARIABLES,
     input="heave_force",
@@ -91,7 +91,7 @@ def stock_fmu(build_dir):
 @pytest.fixture(scope="module")
 def ride_control_fmu(build_dir):
     return build_fmu(ROOT / "fmu_tools" / "ride_control_slave.py", build_dir / "shim",
-                     packages=[ROOT / "fmu_tools"], shim=True)
+                     packages=[ROOT / "fmu_src"], shim=True)
 
 
 class Logged:
@@ -196,10 +196,12 @@ def test_pythonfmu_alone_fails_fmpy_validation(tmp_path):
     """Documents why the post-processor exists (pythonfmu writes no InitialUnknowns)."""
     from pythonfmu.builder import FmuBuilder
     stage = tmp_path / "stage"
-    shutil.copytree(ROOT / "fmu_tools", stage / "fmu_tools",
-                    ignore=shutil.ignore_patterns("__pycache__", "c_host", "c_shim"))
+    for pkg in TARGET["packages"]:
+        shutil.copytree(pkg, stage / Path(pkg).name,
+                        ignore=shutil.ignore_patterns("__pycache__", "c_host", "c_shim"))
     script = shutil.copy2(TARGET["script"], stage / Path(TARGET["script"]).name)
-    raw = FmuBuilder.build_FMU(script, dest=tmp_path, project_files=[stage / "fmu_tools"])
+    raw = FmuBuilder.build_FMU(script, dest=tmp_path,
+                               project_files=[stage / Path(p).name for p in TARGET["packages"]])
     problems = mdtools.validate_fmu(raw)
     assert any("InitialUnknowns" in p for p in problems)
 
@@ -319,7 +321,7 @@ def test_get_set_serialize_state_reproduces_trajectory_exactly(fmu, unzipped):
 
 
 def test_state_serialization_is_exact_and_pickle_free():
-    from fmu_tools.slave_support import state_from_bytes, state_to_bytes
+    from fmu_src.fmi_slave import state_from_bytes, state_to_bytes
     state = {"a": np.array([[0.1, 1 / 3], [math.pi, -0.0]]), "b": 1e-300, "n": 7,
              "t": (1, "x"), "inf": float("inf"), "raw": b"\x00\x01", "none": None}
     back = state_from_bytes(state_to_bytes(state))
@@ -356,10 +358,10 @@ def test_several_instances_in_one_process_are_independent(fmu, unzipped):
 def test_thin_slave_script_survives_many_instantiations(tmp_path):
     """A script that only imports its slave class needs protect_slave_module (refcount bug)."""
     script = tmp_path / "thin_slave.py"
-    script.write_text("from fmu_tools.slave_support import protect_slave_module\n"
+    script.write_text("from fmu_src.fmi_slave import protect_slave_module\n"
                       "protect_slave_module(globals())\n"
                       "from fmu_tools.demo_slave import DemoOscillator\n")
-    f = build_fmu(script, tmp_path, packages=[ROOT / "fmu_tools"], shim=False)
+    f = build_fmu(script, tmp_path, packages=[ROOT / "fmu_tools", ROOT / "fmu_src"], shim=False)
     code = (f"import sys; sys.path.insert(0, {str(ROOT)!r})\n"
             "from fmpy import read_model_description, extract\n"
             "from fmpy.fmi2 import FMU2Slave\n"

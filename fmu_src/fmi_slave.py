@@ -11,7 +11,7 @@ often only at exit.  The base class therefore never lets an exception escape; er
 with the variable name and allowed range, the instance goes into an error state, and the status is
 reported to the host as
 
-* ``fmi2Error`` when the FMU contains the status shim of :mod:`fmu_tools.build` (default on
+* ``fmi2Error`` when the FMU contains the status shim of ``fmu_tools.build`` (default on
   Linux), via :func:`report_status`;
 * otherwise ``fmi2Discard`` for ``fmi2DoStep`` (``do_step`` returns False) and ``fmi2OK`` plus an
   error log message for the other calls (the only statuses the stock pythonfmu binary can return
@@ -375,8 +375,9 @@ class GuardedSlave(Fmi2Slave):
     * ``model_step(self, t, dt)``  - advance by ``dt`` and update the output attributes;
     * ``model_get_state(self)`` / ``model_set_state(self, s)`` - the model's *full* internal state
       (anything not held in table variables), as plain Python / numpy data;
-    * optionally ``model_check_parameters(self) -> list[str]`` for cross-parameter checks and
-      ``model_parameters_changed(self, names)`` for tunable parameters set after initialisation.
+    * optionally ``model_check_parameters(self) -> list[str]`` for cross-parameter checks,
+      ``model_parameters_changed(self, names)`` for tunable parameters set after initialisation
+      and ``model_check_input(self, name, value) -> str | None`` for inputs set after it.
 
     Raise :class:`ModelError` (or any exception) from these for an invalid request: it becomes an
     error status with the message in the log; the state is rolled back to before the call.
@@ -470,6 +471,11 @@ class GuardedSlave(Fmi2Slave):
 
     def model_parameters_changed(self, names: list):
         pass
+
+    def model_check_input(self, name: str, value) -> Optional[str]:
+        """Check of an input set after initialisation beyond its table range (e.g. a range that
+        depends on the parameters): an error message naming the variable and range, or None."""
+        return None
 
     def output_attributes(self) -> list:
         return [v.attribute for v in self.VARIABLES if v.causality == "output" and v.type == "Real"]
@@ -581,6 +587,7 @@ class GuardedSlave(Fmi2Slave):
 
     def _set(self, fmi_name: str, vrs, values, expected_type: str):
         changed = []
+        previous = {}
         for vr, value in zip(vrs, values):
             var = self._table.get(vr)
             if var is None or var.type != expected_type:
@@ -596,18 +603,28 @@ class GuardedSlave(Fmi2Slave):
                           f"after initialisation")
                 continue
             msg = var.check(value)
+            if msg is None and var.causality == "input" and self._initialized:
+                msg = self.model_check_input(var.name, value)
             if msg:
                 self.fail(f"{fmi_name}: {msg}; value rejected")
                 continue
-            self.vars[vr].setter(value)
             if var.causality == "parameter":
+                previous.setdefault(vr, getattr(self, var.attribute))
                 changed.append(var.name)
+            self.vars[vr].setter(value)
         if changed and self._initialized:
             problems = self.check_parameters()
             if problems:
-                self.fail("invalid parameters: " + "; ".join(problems))
-            else:
+                for vr, value in previous.items():      # the model keeps the old values
+                    self.vars[vr].setter(value)
+                self.fail("invalid parameters: " + "; ".join(problems) + "; values rejected")
+                return
+            try:
                 self.model_parameters_changed(changed)
+            except Exception:
+                for vr, value in previous.items():
+                    self.vars[vr].setter(value)
+                raise
 
     def set_real(self, vrs, values):
         self._guard("fmi2SetReal", self._set, "fmi2SetReal", vrs, [float(v) for v in values],
