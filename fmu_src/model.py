@@ -346,7 +346,8 @@ class PreparedTables:
     omega_e: float
     k: float
     forward_speed: float
-    table: np.ndarray        # (n_x * n_fine, 2Q): values at the interval start, then slopes
+    values: np.ndarray       # (n_x * n_fine, 2Q): COLUMNS at the interval start, then slopes
+    table: np.ndarray        # (2 n_x n_fine, 2 n_y): Z-contracted rows (value part, slope part)
     P: np.ndarray            # (2 n_x, 5): fractional row index = P @ (1, xi3, xi5, a, b)
     lo: np.ndarray           # (2 n_x,) lowest allowed fractional row index per lookup row
     hi: np.ndarray           # (2 n_x,) highest allowed fractional row index per lookup row
@@ -357,6 +358,8 @@ class PreparedTables:
     d_rest: np.ndarray       # (n_x,) at-rest draught
     y_rest: tuple            # Y at rest (xi = 0, zeta = 0)
     station_tables: dict     # per-station prepared arrays on the original levels (for baselines)
+    weights: np.ndarray = None   # (4 n_x,) interpolation weights [1, t_0, 1, t_1, ...] (buffer)
+    weights_odd: np.ndarray = None   # view of the t entries of ``weights``
 
 
 @dataclass(frozen=True)
@@ -633,7 +636,7 @@ class HullModel:
             vals[:, :-1, _COL[c]] = (v[:, 1:] - v[:, :-1]) / hf[None, :]
             vals[:, -1, _COL[c]] = 0.0
         vals[:, -1, _COL["cl"]] = 1.0
-        table = np.ascontiguousarray(
+        values = np.ascontiguousarray(
             np.concatenate((vals, slopes), axis=2).reshape(self.n_x * nf, 2 * _Q))
 
         # draught operator: fractional row index of both lookups (eq. 3 and calm water)
@@ -650,10 +653,10 @@ class HullModel:
             P[:n, 2] = x * inv
             P[:n, 3] = c * inv
             P[:n, 4] = -s * inv
-            P[n:, 0] = self.d_rest * inv + off
+            P[n:, 0] = self.d_rest * inv + off + n * nf
             P[n:, 1] = -inv
             P[n:, 2] = x * inv
-            lo = np.concatenate((off, off)).astype(float)
+            lo = np.concatenate((off, off + n * nf)).astype(float)
             hi = lo + (nf - 1) + 0.5
         else:
             P = np.zeros((2 * n, 5))
@@ -665,7 +668,7 @@ class HullModel:
             P[n:, 0] = self.d_rest
             P[n:, 1] = -1.0
             P[n:, 2] = x
-            lo = np.concatenate((off, off)).astype(float)
+            lo = np.concatenate((off, off + n * nf)).astype(float)
             hi = lo + (nf - 1) + 0.5
 
         # output operator Z: y = Z @ V.ravel(), V (2n, Q) the looked-up values
@@ -680,11 +683,21 @@ class HullModel:
         Z3[Y_NAMES.index("n_clamp_static"), n:, _COL["cl"]] = 1.0
         Z = np.ascontiguousarray(Z3.reshape(len(Y_NAMES), 2 * n * _Q))
 
+        # contract every table row with its station's block of Z once: y = sum over the
+        # looked-up rows of (value part + t * slope part), i.e. one dot product per stage
+        ny = len(Y_NAMES)
+        v3 = values.reshape(n, nf, 2, _Q)
+        wave = np.einsum("ijpq,oiq->ijpo", v3, Z3[:, :n, :]).reshape(n * nf, 2 * ny)
+        static = np.einsum("ijpq,oiq->ijpo", v3, Z3[:, n:, :]).reshape(n * nf, 2 * ny)
+        table = np.ascontiguousarray(np.concatenate((wave, static), axis=0))
+        weights = np.ones(4 * n)
+
         prep = PreparedTables(
-            omega_e=we, k=k, forward_speed=U, table=table, P=P, lo=lo, hi=hi, Z=Z,
-            uniform=self.uniform, grid=self.fine, grid_index=np.arange(nf, dtype=float),
+            omega_e=we, k=k, forward_speed=U, values=values, table=table, P=P, lo=lo, hi=hi,
+            Z=Z, uniform=self.uniform, grid=self.fine, grid_index=np.arange(nf, dtype=float),
             d_rest=self.d_rest, y_rest=(), station_tables=dict(station, S=self.S_fine,
-                                                                M1=self.M1_fine))
+                                                                M1=self.M1_fine),
+            weights=weights, weights_odd=weights[1::2])
         prep.y_rest = tuple(lookup(prep, 0.0, 0.0, 0.0, 0.0))
         return prep
 
@@ -724,9 +737,11 @@ class HullModel:
         if not prep.uniform:
             u = np.interp(u, prep.grid, prep.grid_index) + prep.lo
         u = np.clip(u, prep.lo, prep.hi)
+        nf = self.fine.size
+        u[n:] -= n * nf                       # rows of the per-station value table
         j = u.astype(np.intp)
         t = u - j
-        G = prep.table[j]
+        G = prep.values[j]
         V = G[:, :_Q] + G[:, _Q:] * t[:, None]
         return {c: (V[:n, _COL[c]] if c in WAVE_COLUMNS else V[n:, _COL[c]]).copy()
                 for c in COLUMNS}
@@ -771,11 +786,15 @@ class HullModel:
 
 
 def lookup(prep: PreparedTables, heave, pitch, a, b):
-    """The per-stage sectional lookup (vectorised over the sections, one gather, one matrix
-    product): returns the list y of Y_NAMES at the instantaneous draughts.
+    """The per-stage sectional lookup, vectorised over the sections: returns the list y of
+    Y_NAMES (coefficients of eqs. 6-13, exciting-force amplitudes of eqs. 14-20, hydrostatic
+    terms, clamp counts) at the instantaneous draughts.
 
     ``a`` = R zeta0 cos(theta), ``b`` = R zeta0 sin(theta): the wave elevation at station x is
-    a cos(kx) - b sin(kx) (eq. 2)."""
+    a cos(kx) - b sin(kx) (eq. 2).  numpy calls: one matrix-vector product for the fractional
+    draught indices (eq. 3 and the calm-water draught of every station), a clip, the integer
+    part, ONE gather of the Z-contracted table rows and ONE small matrix product (the linear
+    interpolation in draught and all the quadratures of eqs. 6-23 at once)."""
     u = prep.P.dot(np.array((1.0, heave, pitch, a, b)))
     if not prep.uniform:
         u = np.interp(u, prep.grid, prep.grid_index)
@@ -783,10 +802,9 @@ def lookup(prep: PreparedTables, heave, pitch, a, b):
     np.minimum(u, prep.hi, out=u)
     np.maximum(u, prep.lo, out=u)
     j = u.astype(np.intp)
-    t = u - j
+    np.subtract(u, j, out=prep.weights_odd)
     G = prep.table.take(j, axis=0)
-    V = G[:, :_Q] + G[:, _Q:] * t[:, None]
-    return prep.Z.dot(V.ravel()).tolist()
+    return prep.weights.dot(G.reshape(prep.weights.size, -1)).tolist()
 
 
 # ----------------------------------------------------------------------------------------------

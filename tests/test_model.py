@@ -68,7 +68,9 @@ def test_linear_steady_state_equals_frequency_domain(wigley_db, fn):
         H_fd = hull.linear_system(w0, U).response()
         sim = Simulator(db, wave_amplitude=0.01, wave_frequency=w0, forward_speed=U,
                         mode="linear", ramp_periods=5)
-        H_td = steady_state(sim, 110) / 0.01
+        # long enough for the free motions of the frozen system to decay by e^-8
+        n = int(min(max(8.0 / (-sim.growth_rate * sim.encounter_period), 60), 3000))
+        H_td = steady_state(sim, n) / 0.01
         for j, name in enumerate(("heave", "pitch")):
             ea, ep = complex_ratio_errors(H_td[j], H_fd[j])
             worst[0] = max(worst[0], abs(ea))
@@ -350,7 +352,7 @@ def test_prepared_tables_interpolate_the_database(wigley_db):
     assert prep.station_tables["fk"][i, j + off] == pytest.approx(ref, rel=1e-12)
     # PCHIP resampling passes through the database levels
     f = hull.fine
-    v = prep.table[i * f.size:(i + 1) * f.size, 0]
+    v = prep.values[i * f.size:(i + 1) * f.size, 0]
     pch = PchipInterpolator(hull.levels, prep.station_tables["a"][i])
     assert np.allclose(v, pch(f), rtol=1e-12, atol=1e-9)
 
