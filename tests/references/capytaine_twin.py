@@ -28,14 +28,36 @@ Deep water, z up, free surface z = 0.  capytaine uses e^{-i omega t} and returns
 difference these are a33 [kg/m] and b33 [kg/(m s)] per unit length, directly comparable with
 the 2D solver and with :mod:`references.ursell`.
 
-Resolution and lengths
-----------------------
-``resolution=(n_theta, dx_over_a)``: n_theta panels on each wetted semicircle, panels of
-length dx_over_a * a along the axis (the lid uses the same dx and about n_theta/3 panels across
-the beam; the end caps 3 rings).  Defaults (12, 0.5) and lengths (12a, 24a) were chosen from
-the convergence study recorded in the tests (see tests/test_references.py and the helper's
-report): finer meshes / longer cylinders change the 2D values by well under the 2 % target
-away from the gap resonance of the twin configuration.
+Solver settings
+---------------
+``cpt.BEMSolver()`` with the default Delhommeau Green function, ``method="direct"`` (Green's
+identity for the potential): the default indirect (source) method is ~3 % high in a33 on these
+meshes whereas the direct one agrees with Ursell within ~1 %.
+
+Resolution and lengths (convergence study, single cylinder vs Ursell, 0.25 <= K a <= 2)
+----------------------------------------------------------------------------------------
+``resolution=(n_theta, dx_over_a)``: n_theta flat panels on each wetted semicircle, panels of
+length dx_over_a * a along the axis; the end caps get 3 rings, the lid the same dx and about
+n_theta/3 panels across each hull.
+
+* n_theta drives b33 at high frequency (K a = 2: +10 % with 12, +2.9 % with 20, +1.5 % with 24,
+  -0.4 % with 32 panels); dx barely matters (0.5 ... 0.8 a);
+* length drives the low frequencies: K a = 0.25 is -23 % with (12a, 24a), -9 % with (16a, 32a),
+  +2 % with (24a, 48a); for K a >= 0.5 all of them are within ~1.5 %.
+* defaults: single cylinder (24, 0.7) with (24a, 48a): a33 within 2.2 %, b33 within 1.5 % of
+  Ursell; (36a, 72a) and (32, 0.5) change the 2D values by < 2 % (tested).
+* twin cylinders (20, 0.8) with (16a, 32a): 1040 + 360 (lid) and 1840 + 720 panels, solved as
+  4 symmetric blocks; 12 frequencies x 2 separations take ~50-60 s on this 2-core machine
+  (capytaine runs single-threaded here; with joblib installed ``solve_all(n_jobs=2)`` would
+  halve that).
+
+Limitation (twin): near the gap resonance (s/a = 3: 0.55 < K a < 1.1, s/a = 5:
+0.35 < K a < 0.85, and s/a = 5, K a > 1.8 approaching the second gap mode) the gap of a finite
+3D body is a wave guide whose longitudinal modes make F(L) non-linear in L; (12a, 24a) and
+(16a, 32a) then give very different and even negative "2D" damping.  Only the location of the
+resonance (damping peak, negative added mass) is reproduced there; use the 2D multipole
+solution :func:`references.ursell.twin_semicircle_heave` (energy balance and Kramers-Kronig
+verified through the resonance) as the reference inside the band.
 """
 from __future__ import annotations
 

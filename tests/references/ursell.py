@@ -103,7 +103,8 @@ Table) could not be retrieved verbatim with the search tools available when this
 written (only the plots' existence and Vugts' non-dimensionalisation, reproduced above, were
 found), so no digit of them is asserted.  The exact limits above, the Kramers-Kronig relation,
 the energy balance and the independent 3D capytaine computation reduced to 2D
-(:mod:`references.capytaine_twin`, agreement ~1-2 % for 0.5 <= K a <= 2) play that role.
+(:mod:`references.capytaine_twin`: a33 within 2.1 %, b33 within 1.5 % for 0.25 <= K a <= 2)
+play that role.
 
 Validity: semicircle 1e-5 <= K a <= ~100 (beyond, b33 is below the quadrature noise);
 twins: separation > 2a, K a <= ~20; convergence is algebraic in N (the potential is not
