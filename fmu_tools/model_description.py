@@ -272,7 +272,9 @@ def replace_in_zip(zip_path, replacements: Mapping[str, bytes], remove: Iterable
                     dst.writestr(name, data, compress_type=zipfile.ZIP_DEFLATED)
             for name, path in add_files.items():
                 dst.write(path, arcname=name, compress_type=zipfile.ZIP_DEFLATED)
+        mode = zip_path.stat().st_mode & 0o777      # mkstemp creates 0600: keep the mode
         shutil.move(tmp, zip_path)
+        os.chmod(zip_path, mode)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)

@@ -1,0 +1,302 @@
+#!/usr/bin/env python3
+"""Hull file -> sectional database -> FMI 2.0 co-simulation FMU (+ a demonstration).
+
+    python build.py                                  # example Wigley catamaran + demo
+    python build.py my_hull.toml --out dist_my_hull  # another hull
+    python build.py --no-demo --frequencies 60       # database grid options as database_builder
+
+Steps (progress printed):
+
+1. load and validate the hull file (docs/hull_format.md);
+2. build the sectional database with ``database_builder`` - or reuse it from the cache
+   ``.cache/databases/`` next to this file, keyed by a hash of the hull file's contents, the grid
+   options and the builder version;
+3. write ``<out>/CatamaranMotions.fmu``: the slave ``fmu_src/catamaran_slave.py``, the
+   ``fmu_src`` package and the database (``resources/database.nc``); modelDescription rewritten
+   and validated (fmpy + FMI 2.0 XSD), status shim on Linux (see docs/fmu_hosts.md);
+4. write ``<out>/RideControl.fmu`` (heave_force = -heave_gain*heave_velocity, pitch_moment =
+   -pitch_gain*pitch_velocity), the second FMU of ``examples/cosim_ride_control.py``;
+5. unless ``--no-demo``: run the FMU with fmpy (default: Fn 0.226, w0 6.5 rad/s, zeta0 3 cm,
+   quasi_nonlinear, 20 s), print the heave and pitch amplitudes and plot ``<out>/demo.png``.
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+DEFAULT_HULL = ROOT / "examples" / "wigley_catamaran.toml"
+CACHE_DIR = ROOT / ".cache" / "databases"
+SLAVE_SCRIPT = ROOT / "fmu_src" / "catamaran_slave.py"
+RIDE_CONTROL_SCRIPT = ROOT / "fmu_tools" / "ride_control_slave.py"
+MODEL_NAME = "CatamaranMotions"
+DATABASE_RESOURCE = "database.nc"      # = fmu_src.catamaran_slave.DATABASE_RESOURCE
+
+# grid options: (argparse dest, flag, type, default, help) - the same as python -m database_builder
+GRID_OPTIONS = (
+    ("draughts", "--draughts", int, 12, "number of draught levels"),
+    ("wave_frequency_range", "--wave-frequency-range", float, (1.5, 7.5),
+     "wave frequencies w0 to cover [rad/s] (MIN MAX)"),
+    ("frequencies", "--frequencies", int, 40, "number of encounter frequencies"),
+    ("wavenumbers", "--wavenumbers", int, 24, "number of wave numbers"),
+    ("max_froude", "--max-froude", float, 0.7, "largest Froude number"),
+    ("panels", "--panels", int, 20, "panels per side of a demi-hull section"),
+)
+
+
+def _say(step, text):
+    print(f"[{step}] {text}", flush=True)
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(
+        description="Build the catamaran motions FMU from a hull file (database cached).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("hull_file", nargs="?", default=str(DEFAULT_HULL.relative_to(ROOT)),
+                   help="hull description (TOML, docs/hull_format.md)")
+    p.add_argument("--out", default="dist", help="output folder of the FMUs and the demo plot")
+    g = p.add_argument_group("database grid (as python -m database_builder)")
+    for dest, flag, typ, default, text in GRID_OPTIONS:
+        if isinstance(default, tuple):
+            g.add_argument(flag, dest=dest, type=typ, nargs=2, default=default,
+                           metavar=("MIN", "MAX"), help=text)
+        else:
+            g.add_argument(flag, dest=dest, type=typ, default=default, help=text)
+    g.add_argument("--workers", type=int, default=None,
+                   help="database build processes (default: 2 or the number of cores)")
+    p.add_argument("--database", default=None,
+                   help="use this existing database file (.nc) instead of building one")
+    p.add_argument("--no-cache", action="store_true", help="rebuild the database")
+    p.add_argument("--no-shim", action="store_true",
+                   help="keep pythonfmu's stock binary (no fmi2Error status, see docs/fmu.md)")
+    p.add_argument("--no-ride-control", action="store_true", help="do not build RideControl.fmu")
+    d = p.add_argument_group("demonstration")
+    d.add_argument("--no-demo", action="store_true", help="skip the fmpy demonstration")
+    d.add_argument("--demo-froude", type=float, default=0.226, help="Froude number")
+    d.add_argument("--demo-frequency", type=float, default=6.5, help="wave frequency w0 [rad/s]")
+    d.add_argument("--demo-amplitude", type=float, default=0.03, help="wave amplitude [m]")
+    d.add_argument("--demo-mode", default="quasi_nonlinear",
+                   choices=("linear", "quasi_nonlinear"))
+    d.add_argument("--demo-duration", type=float, default=20.0, help="simulated time [s]")
+    d.add_argument("--demo-step", type=float, default=0.01, help="communication step [s]")
+    return p.parse_args(argv)
+
+
+# ------------------------------------------------------------------------------ database
+def grid_options(args) -> dict:
+    return {dest: (list(getattr(args, dest)) if isinstance(default, tuple)
+                   else getattr(args, dest))
+            for dest, _, _, default, _ in GRID_OPTIONS}
+
+
+def database_key(hull_file: Path, options: dict) -> str:
+    """Hash of the hull file's contents, the grid options and the builder version."""
+    from database_builder import __version__ as builder_version  # noqa: PLC0415
+    h = hashlib.sha256()
+    h.update(hull_file.read_bytes())
+    h.update(json.dumps({"grid": options, "builder": builder_version},
+                        sort_keys=True).encode())
+    return h.hexdigest()[:20]
+
+
+def build_or_reuse_database(hull_file: Path, options: dict, workers=None,
+                            use_cache=True, cache_dir: Path = CACHE_DIR) -> Path:
+    from database_builder.database import build_database, default_grid, write_database
+    from database_builder.hull import load_hull  # noqa: PLC0415
+
+    hull = load_hull(hull_file)           # validates: clear message on a bad hull file
+    key = database_key(hull_file, options)
+    path = Path(cache_dir) / f"{hull.name}-{key}.nc"
+    if use_cache and path.is_file():
+        _say("database", f"reusing the cached database {path}")
+        return path
+    grid = default_grid(hull, n_draughts=options["draughts"],
+                        wave_frequency_range=tuple(options["wave_frequency_range"]),
+                        n_omega=options["frequencies"], n_wavenumber=options["wavenumbers"],
+                        max_froude_number=options["max_froude"], n_panels=options["panels"])
+    _say("database", f"building the database of {hull.name!r}: {len(hull.stations)} stations x "
+         f"{grid.draught.size} draughts x {grid.omega.size} frequencies x "
+         f"{grid.wavenumber.size} wave numbers, {grid.n_panels} panels")
+    t0 = time.perf_counter()
+    db = build_database(hull, grid, workers=workers, progress=True)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + f".{os.getpid()}.tmp")
+    write_database(db, tmp)
+    os.replace(tmp, path)                 # atomic: a concurrent build never sees half a file
+    _say("database", f"wrote {path} in {time.perf_counter() - t0:.1f} s")
+    return path
+
+
+# ------------------------------------------------------------------------------ FMUs
+def build_catamaran_fmu(database: Path, out: Path, shim=None) -> Path:
+    """``<out>/CatamaranMotions.fmu`` with ``database`` shipped as resources/database.nc."""
+    from fmu_tools.build import build_fmu  # noqa: PLC0415
+    out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="catamaran_fmu_") as tmp:
+        staged = Path(tmp) / DATABASE_RESOURCE
+        shutil.copyfile(database, staged)
+        return build_fmu(SLAVE_SCRIPT, out, packages=[ROOT / "fmu_src"], resources=[staged],
+                         module_name="catamaran_slave", shim=shim)
+
+
+def build_ride_control_fmu(out: Path, shim=None) -> Path:
+    from fmu_tools.build import build_fmu  # noqa: PLC0415
+    out.mkdir(parents=True, exist_ok=True)
+    return build_fmu(RIDE_CONTROL_SCRIPT, out, packages=[ROOT / "fmu_src"],
+                     module_name="ride_control_slave", shim=shim)
+
+
+def check_fmu(fmu: Path):
+    from fmu_tools.model_description import validate_fmu  # noqa: PLC0415
+    problems = validate_fmu(fmu)
+    if problems:
+        raise SystemExit(f"{fmu}: modelDescription problems:\n  " + "\n  ".join(problems))
+
+
+# ------------------------------------------------------------------------------ demo
+def steady_amplitude(t, y, period, n_periods=5):
+    """Half the peak-to-peak range over the last ``n_periods`` periods."""
+    import numpy as np  # noqa: PLC0415
+    t = np.asarray(t)
+    y = np.asarray(y)
+    sel = t >= t[-1] - n_periods * period
+    return 0.5 * float(np.max(y[sel]) - np.min(y[sel]))
+
+
+def run_demo(fmu: Path, database: Path, out: Path, args) -> dict:
+    import matplotlib  # noqa: PLC0415
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+    from fmpy import simulate_fmu  # noqa: PLC0415
+
+    from fmu_src.database import load_database  # noqa: PLC0415
+    from fmu_src.frequency_domain import linear_raos  # noqa: PLC0415
+    from fmu_src.model import forward_speed_range, wave_frequency_range  # noqa: PLC0415
+
+    db = load_database(database)
+    U = args.demo_froude * math.sqrt(db.g * db.length)
+    U = min(U, forward_speed_range(db)[1])
+    lo, hi = wave_frequency_range(db, U)
+    w0 = args.demo_frequency
+    if not lo <= w0 <= hi:
+        w0 = 0.5 * (lo + hi)
+        _say("demo", f"w0 = {args.demo_frequency} rad/s is outside this database at "
+             f"U = {U:.3f} m/s (allowed [{lo:.3g}, {hi:.3g}] rad/s): using {w0:.3f} rad/s")
+    fn = U / math.sqrt(db.g * db.length)
+    params = {"forward_speed": U, "wave_frequency": w0, "wave_amplitude": args.demo_amplitude,
+              "mode": args.demo_mode}
+    _say("demo", f"fmpy: {fmu.name}, Fn = {fn:.3f} (U = {U:.3f} m/s), w0 = {w0:g} rad/s, "
+         f"zeta0 = {args.demo_amplitude:g} m, {args.demo_mode}, {args.demo_duration:g} s in "
+         f"steps of {args.demo_step:g} s")
+    t0 = time.perf_counter()
+    res = simulate_fmu(str(fmu), stop_time=args.demo_duration, output_interval=args.demo_step,
+                       start_values=params,
+                       output=["heave", "pitch", "wave_elevation_cg", "bow_relative_motion",
+                               "encounter_frequency", "clamped_sections"])
+    wall = time.perf_counter() - t0
+    we = float(res["encounter_frequency"][-1])
+    Te = 2 * math.pi / we
+    heave_amp = steady_amplitude(res["time"], res["heave"], Te)
+    pitch_amp = steady_amplitude(res["time"], res["pitch"], Te)
+    rao = linear_raos(db, [w0], forward_speed=U)
+    k = w0 * w0 / db.g
+    z0 = args.demo_amplitude
+    print(f"    encounter frequency {we:.3f} rad/s (Te = {Te:.3f} s); simulated "
+          f"{args.demo_duration:g} s in {wall:.2f} s wall time "
+          f"(real-time factor {args.demo_duration / wall:.0f})")
+    print(f"    heave amplitude  {heave_amp * 1e3:8.2f} mm    = {heave_amp / z0:6.3f} zeta0   "
+          f"(linear RAO: {abs(rao.heave[0]):.3f})")
+    print(f"    pitch amplitude  {math.degrees(pitch_amp):8.3f} deg   = "
+          f"{pitch_amp / (k * z0):6.3f} k zeta0 (linear RAO: {abs(rao.pitch[0]) / k:.3f})")
+    print(f"    (amplitudes: half the peak-to-peak range over the last 5 encounter periods; "
+          f"sections clamped at the end: {int(res['clamped_sections'][-1])})")
+
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True)
+    t = res["time"]
+    axes[0].plot(t, res["wave_elevation_cg"] * 1e3, color="tab:blue")
+    axes[0].set_ylabel("wave at CG [mm]")
+    axes[1].plot(t, res["heave"] * 1e3, color="tab:green")
+    axes[1].set_ylabel("heave [mm]")
+    axes[2].plot(t, [math.degrees(p) for p in res["pitch"]], color="tab:red")
+    axes[2].set_ylabel("pitch [deg]\n(bow down +)")
+    axes[2].set_xlabel("time [s]")
+    fig.suptitle(f"{db.hull_name}: Fn {fn:.3f}, w0 {w0:g} rad/s, zeta0 {z0 * 100:g} cm, "
+                 f"{args.demo_mode} - heave {heave_amp * 1e3:.1f} mm, pitch "
+                 f"{math.degrees(pitch_amp):.2f} deg")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    png = out / "demo.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    _say("demo", f"plot written to {png}")
+    return {"heave_amplitude": heave_amp, "pitch_amplitude": pitch_amp, "png": png,
+            "wall_time": wall}
+
+
+# ------------------------------------------------------------------------------ main
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    out = Path(args.out)
+    if not out.is_absolute():
+        out = Path.cwd() / out
+    hull_file = Path(args.hull_file)
+    if not hull_file.is_absolute() and not hull_file.exists() and (ROOT / hull_file).exists():
+        hull_file = ROOT / hull_file
+    t_start = time.perf_counter()
+    try:
+        if args.database:
+            database = Path(args.database)
+            from fmu_src.database import load_database  # noqa: PLC0415
+            load_database(database)                                # validates the schema
+            _say("1/4", f"using the database {database}")
+        else:
+            if not hull_file.is_file():
+                print(f"error: hull file {hull_file} not found", file=sys.stderr)
+                return 2
+            _say("1/4", f"hull {hull_file}")
+            database = build_or_reuse_database(hull_file, grid_options(args), args.workers,
+                                               use_cache=not args.no_cache)
+    except (ValueError, OSError) as exc:      # HullFileError / DatabaseError are ValueErrors
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+    shim = False if args.no_shim else None
+    _say("2/4", f"building {MODEL_NAME}.fmu (pythonfmu, modelDescription post-processing"
+         f"{'' if args.no_shim else ', status shim'})")
+    t0 = time.perf_counter()
+    fmu = build_catamaran_fmu(database, out, shim=shim)
+    check_fmu(fmu)
+    _say("2/4", f"wrote {fmu} ({fmu.stat().st_size / 1e6:.1f} MB, modelDescription valid: "
+         f"fmpy + FMI 2.0 schema) in {time.perf_counter() - t0:.1f} s")
+
+    if not args.no_ride_control:
+        _say("3/4", "building RideControl.fmu (heave_force = -heave_gain*heave_velocity, "
+             "pitch_moment = -pitch_gain*pitch_velocity)")
+        rc = build_ride_control_fmu(out, shim=shim)
+        check_fmu(rc)
+        _say("3/4", f"wrote {rc}; coupled run: python examples/cosim_ride_control.py")
+    else:
+        _say("3/4", "RideControl.fmu skipped (--no-ride-control)")
+
+    if args.no_demo:
+        _say("4/4", "demo skipped (--no-demo)")
+    else:
+        run_demo(fmu, database, out, args)
+    _say("done", f"{time.perf_counter() - t_start:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,258 @@
+"""FMI 2.0 co-simulation slave of the catamaran heave-pitch model (DESIGN.md section 7).
+
+This script is the pythonfmu slave of the FMU ``CatamaranMotions`` (built by ``build.py`` at the
+repository root).  It is copied to ``resources/catamaran_slave.py`` of the FMU and imported there
+as a top-level module; the ``fmu_src`` package and the hull's sectional database
+(``resources/database.nc``) are shipped next to it.  The slave class is defined here, in the
+script itself (pythonfmu re-executes the script at every instantiation and picks the most
+derived ``Fmi2Slave`` subclass it defines).
+
+One table (``VARIABLES``) gives every FMU variable: it registers the variables with pythonfmu and
+is used by the build to rewrite the modelDescription (units, ranges, ModelStructure).  The FMU
+variable names are the keys of :meth:`fmu_src.model.Simulator.outputs` (outputs) and the
+Simulator's keyword arguments (parameters).
+
+Conventions: x forward from the centre of gravity, z up; heave positive up; pitch positive BOW
+DOWN, so a hull point at x moves vertically by heave - x*pitch; incident wave
+zeta(x, t) = zeta0 cos(w_e t + k x), t counted from the start time of the experiment.
+
+Design choices (docs/fmu.md):
+
+* ``forward_speed`` is a continuous *input* with a start value: leave it unconnected for a
+  constant speed (set its start value like a parameter), or let the host drive it.  It is held
+  over a communication step; when it changes, the speed-dependent coefficients are re-evaluated
+  (quasi-steady) and the wave phase stays continuous.
+* ``heave_force_external`` / ``pitch_moment_external`` are inputs held over a communication step.
+* Outputs are updated in ``fmi2DoStep`` only (no direct feed-through, no algebraic loops).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from fmu_src.database import load_database
+from fmu_src.fmi_slave import FmuVariable, GuardedSlave, ModelError
+from fmu_src.model import MODES, Simulator, forward_speed_range, wave_frequency_range
+
+#: file name of the sectional database inside the FMU's resources folder
+DATABASE_RESOURCE = "database.nc"
+
+PITCH_CONVENTION = ("positive BOW DOWN; a hull point at x (m forward of the centre of gravity) "
+                    "moves vertically by heave - x*pitch")
+
+
+def _par(name, variability, description, **kw):
+    return FmuVariable(name, "parameter", variability, description, **kw)
+
+
+def _out(name, description, unit, **kw):
+    return FmuVariable(name, "output", "continuous", description, unit=unit, depends_on=(), **kw)
+
+
+def _bow_point_outputs(prefix, where):
+    return (
+        _out(f"{prefix}_vertical_displacement",
+             f"Vertical displacement of {where}, positive up: heave - x*pitch", "m"),
+        _out(f"{prefix}_vertical_velocity",
+             f"Vertical velocity of {where}, positive up: heave_velocity - x*pitch_velocity",
+             "m/s"),
+        _out(f"{prefix}_vertical_acceleration",
+             f"Vertical acceleration of {where}, positive up: heave_acceleration - "
+             f"x*pitch_acceleration", "m/s2"),
+        _out(f"{prefix}_relative_motion",
+             f"Relative motion at {where}: incident wave elevation there minus the vertical "
+             f"displacement (positive = water above the at-rest waterline mark; large values "
+             f"mean immersion, negative emergence)", "m"),
+    )
+
+
+_FORCE_PARTS = (
+    ("froude_krylov", "Froude-Krylov (incident-wave pressure) part"),
+    ("diffraction", "diffraction part"),
+    ("radiation", "radiation part (added mass, damping and forward-speed terms)"),
+    ("hydrostatic", "hydrostatic restoring part about the at-rest equilibrium"),
+)
+
+#: The single table of the FMU interface.
+VARIABLES = (
+    # ----------------------------------------------------------------- parameters
+    _par("wave_amplitude", "tunable",
+         "Amplitude zeta0 of the regular head wave (may be changed during the simulation)",
+         unit="m", start=0.03, min=0.0),
+    _par("wave_frequency", "tunable",
+         "Absolute (earth-frame) circular frequency w0 of the regular head wave; the allowed "
+         "range follows from the database axes and forward_speed (the log names it)",
+         unit="rad/s", start=5.0, min=0.0, min_exclusive=True),
+    _par("mode", "fixed",
+         "Hydrodynamic model: 'linear' (coefficients at the at-rest draught) or "
+         "'quasi_nonlinear' (coefficients and forces at the instantaneous draught, Fang, Chan & "
+         "Incecik 1997)", type="String", start="quasi_nonlinear", choices=MODES),
+    _par("ramp_periods", "fixed",
+         "Duration of the start-up ramp of the wave (1 - cos)/2, in encounter periods (0 = none)",
+         unit="1", start=5.0, min=0.0),
+    _par("sinkage", "fixed", "Mean running sinkage at the centre of gravity, positive DOWN "
+         "(deeper)", unit="m", start=0.0),
+    _par("trim", "fixed", "Mean running trim, positive BOW DOWN (as pitch)", unit="rad",
+         display_unit="deg", start=0.0),
+    _par("max_step_fraction", "fixed",
+         "Largest internal RK4 step as a fraction of the encounter period (each communication "
+         "step is split into equal sub-steps no longer than this)", unit="1", start=0.01,
+         min=0.0, min_exclusive=True, max=0.5),
+    _par("start_from_linear", "fixed",
+         "Start from the linear frequency-domain steady state instead of rest (no ramp)",
+         type="Boolean", start=False),
+    _par("point_x", "fixed",
+         "Longitudinal position of the user point of the point_* outputs, m forward of the "
+         "centre of gravity", unit="m", start=0.0),
+    FmuVariable("x_bow", "calculatedParameter", "fixed",
+                "Longitudinal position of the bow (foremost database station), m forward of the "
+                "centre of gravity: the x of the bow_* outputs", unit="m"),
+    # ----------------------------------------------------------------- inputs
+    FmuVariable("forward_speed", "input", "continuous",
+                "Forward speed U in head seas, held over a communication step.  Unconnected it "
+                "keeps its start value (a constant speed); a change re-evaluates the "
+                "speed-dependent coefficients (quasi-steady).  Allowed: 0 to the database's "
+                "max_froude_number*sqrt(g L) and the encounter frequency inside the database",
+                unit="m/s", display_unit="kn", start=0.0, min=0.0),
+    FmuVariable("heave_force_external", "input", "continuous",
+                "External heave force on the hull (foils, interceptors, moorings, other FMUs), "
+                "positive up, held over a communication step", unit="N", start=0.0),
+    FmuVariable("pitch_moment_external", "input", "continuous",
+                "External pitch moment about the centre of gravity, positive BOW DOWN, held over "
+                "a communication step", unit="N.m", start=0.0),
+    # ----------------------------------------------------------------- outputs
+    _out("heave", "Heave of the centre of gravity, positive up", "m"),
+    _out("pitch", "Pitch angle, " + PITCH_CONVENTION, "rad", display_unit="deg"),
+    _out("heave_velocity", "Heave velocity, positive up", "m/s"),
+    _out("pitch_velocity", "Pitch velocity (rate), positive bow down", "rad/s",
+         display_unit="deg/s"),
+    _out("heave_acceleration", "Heave acceleration, positive up", "m/s2"),
+    _out("pitch_acceleration", "Pitch acceleration, positive bow down", "rad/s2",
+         display_unit="deg/s2"),
+    _out("wave_elevation_cg", "Incident wave elevation (ramped) at the centre of gravity, "
+         "positive up", "m"),
+    *_bow_point_outputs("bow", "the bow (x = x_bow)"),
+    *_bow_point_outputs("point", "the user point (x = point_x)"),
+    _out("point_wave_elevation", "Incident wave elevation (ramped) at x = point_x", "m"),
+    _out("encounter_frequency", "Encounter frequency w_e = w0 + w0^2 U / g (head seas)",
+         "rad/s"),
+    _out("wavenumber", "Wave number k = w0^2 / g (deep water)", "rad/m"),
+    _out("ramp", "Start-up ramp factor of the wave, 0 to 1", "1"),
+    *(_out(f"heave_force_{part}", f"Heave force on the hull, {text}, positive up", "N")
+      for part, text in _FORCE_PARTS),
+    *(_out(f"pitch_moment_{part}", f"Pitch moment about the centre of gravity, {text}, "
+           f"positive bow down", "N.m") for part, text in _FORCE_PARTS),
+    FmuVariable("clamped_sections", "output", "discrete",
+                "Number of sections whose instantaneous draught lies outside the database's "
+                "draught range (values clamped: the motion exceeds the database)",
+                type="Integer", depends_on=()),
+    FmuVariable("clamped_sections_static", "output", "discrete",
+                "Number of sections whose calm-water draught at the current heave/pitch lies "
+                "outside the database's draught range (hydrostatics clamped)",
+                type="Integer", depends_on=()),
+)
+
+#: FMU output name -> Simulator.outputs() key (identical by design)
+REAL_OUTPUTS = tuple(v.name for v in VARIABLES if v.causality == "output" and v.type == "Real")
+INTEGER_OUTPUTS = tuple(v.name for v in VARIABLES
+                        if v.causality == "output" and v.type == "Integer")
+
+
+class CatamaranMotions(GuardedSlave):
+    """Heave and pitch of a catamaran in regular head waves (quasi-non-linear strip theory)."""
+
+    VARIABLES = VARIABLES
+    DEFAULT_EXPERIMENT = {"startTime": 0.0, "stopTime": 20.0, "stepSize": 0.01}
+    #: largest communication step accepted [s]; larger -> fmi2Error (the "huge step" check)
+    MAX_COMMUNICATION_STEP = 60.0
+    author = "catamaran-motions project"
+    description = ("Heave and pitch of a catamaran (or monohull) in regular head waves: "
+                   "quasi-non-linear time-domain strip theory (Fang, Chan & Incecik 1997) on a "
+                   "sectional hydrodynamic database. Pitch " + PITCH_CONVENTION + ".")
+    version = "0.1.0"
+
+    # ------------------------------------------------------------------ hooks
+    def model_setup(self):
+        self.sim = None
+        self.db = None
+        self.x_bow = 0.0
+        if not self.resources:
+            raise ModelError("no resources folder: the FMU's database cannot be found")
+        path = Path(self.resources) / DATABASE_RESOURCE
+        self.db = load_database(path)
+        self.x_bow = float(self.db.x[-1])
+
+    def _speed_message(self, U, w0):
+        """None if (forward_speed, wave_frequency) are inside the database, else a message
+        naming the variable and the allowed range."""
+        db = self.db
+        _, uhi = forward_speed_range(db)
+        if not 0.0 <= U <= uhi * (1.0 + 1e-12):
+            return (f"forward_speed = {U!r} m/s is outside the allowed range [0, {uhi:.6g}] m/s "
+                    f"(Froude number 0 to the database's max_froude_number = "
+                    f"{db.max_froude_number:.6g})")
+        lo, hi = wave_frequency_range(db, U)
+        if lo > hi:
+            return (f"wave_frequency = {w0!r} rad/s: no wave frequency lies inside the database "
+                    f"at forward_speed = {U!r} m/s; lower forward_speed")
+        if not lo * (1.0 - 1e-12) <= w0 <= hi * (1.0 + 1e-12):
+            lo0, hi0 = wave_frequency_range(db, 0.0)
+            _, u_w = forward_speed_range(db, w0)
+            hint = ""
+            if lo0 * (1.0 - 1e-12) <= w0 <= hi0 * (1.0 + 1e-12) and u_w >= 0.0:
+                hint = f"; at wave_frequency = {w0!r} rad/s forward_speed must be <= {u_w:.6g} m/s"
+            return (f"wave_frequency = {w0!r} rad/s is outside the allowed range "
+                    f"[{lo:.6g}, {hi:.6g}] rad/s at forward_speed = {U!r} m/s (the encounter "
+                    f"frequency and the wave number must lie inside the database axes){hint}")
+        return None
+
+    def model_check_parameters(self):
+        if self.db is None:
+            return [f"the database resources/{DATABASE_RESOURCE} could not be loaded "
+                    f"(see the instantiation log)"]
+        msg = self._speed_message(float(self.forward_speed), float(self.wave_frequency))
+        return [msg] if msg else []
+
+    def model_check_input(self, name, value):
+        if name == "forward_speed":
+            return self._speed_message(float(value), float(self.wave_frequency))
+        return None
+
+    def model_initialize(self):
+        self.sim = Simulator(
+            self.db, wave_amplitude=self.wave_amplitude, wave_frequency=self.wave_frequency,
+            forward_speed=self.forward_speed, mode=self.mode, ramp_periods=self.ramp_periods,
+            sinkage=self.sinkage, trim=self.trim, max_step_fraction=self.max_step_fraction,
+            start_from_linear=bool(self.start_from_linear), point_x=self.point_x)
+        self.sim.set_external_force(self.heave_force_external, self.pitch_moment_external)
+        self._copy_outputs()
+
+    def model_parameters_changed(self, names):
+        sim = self.sim
+        if sim is None:
+            return
+        sim.set_wave(amplitude=self.wave_amplitude, frequency=self.wave_frequency)
+
+    def model_step(self, t, dt):
+        sim = self.sim
+        if self.forward_speed != sim.forward_speed:
+            sim.set_forward_speed(self.forward_speed)
+        sim.set_external_force(self.heave_force_external, self.pitch_moment_external)
+        sim.step(dt)
+        self._copy_outputs()
+
+    def model_get_state(self):
+        return {} if self.sim is None else self.sim.get_state()
+
+    def model_set_state(self, state):
+        if state and self.sim is not None:
+            self.sim.set_state(state)
+
+    # ------------------------------------------------------------------ helpers
+    def _copy_outputs(self):
+        out = self.sim.outputs()
+        for name in REAL_OUTPUTS:
+            setattr(self, name, out[name])
+        for name in INTEGER_OUTPUTS:
+            value = out[name]
+            setattr(self, name, int(value) if math.isfinite(value) else -1)
