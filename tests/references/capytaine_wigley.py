@@ -120,7 +120,8 @@ def wigley_catamaran_rao(omegas, n_x=24, n_girth=6, separation=0.9, rho=1000.0, 
         problems.append(cpt.DiffractionProblem(body=body, wave_direction=np.pi, omega=w,
                                                rho=rho, g=g))
     with _quiet():
-        results = cpt.BEMSolver().solve_all(problems, progress_bar=False, n_jobs=n_jobs)
+        results = cpt.BEMSolver().solve_all(problems, method="direct", progress_bar=False,
+                                            n_jobs=n_jobs)
         ds = cpt.assemble_dataset(results, hydrostatics=True)
         rao = cpt.post_pro.rao(ds, wave_direction=np.pi)
     heave = rao.sel(radiating_dof="Heave").values.ravel()

@@ -1,0 +1,56 @@
+"""3D check of the linear frequency-domain RAOs: the Wigley catamaran at zero speed against
+capytaine (radiation, diffraction and hydrostatics all solved by capytaine in 3D, mesh built
+independently in tests/references/capytaine_wigley.py).
+
+Strip theory and 3D BEM agree where the waves are long compared with the sections (the response
+is then governed by hydrostatics and Froude–Krylov forces); for short waves strip theory's 2D
+hull interaction (a sharp gap resonance near ωe ≈ 4.5 rad/s that 3D spreads out) changes the
+details. The test asserts the long-wave agreement and the frequencies of the short-wave humps,
+and prints the magnitudes of those humps, which strip theory overpredicts (see the README).
+"""
+import numpy as np
+import pytest
+
+from fmu_src.database import load_database
+from fmu_src.frequency_domain import linear_raos
+from synthetic_database import wigley_database_path
+
+W0 = np.arange(2.0, 7.51, 0.25)
+
+
+@pytest.fixture(scope="module")
+def both(request):
+    pytest.importorskip("capytaine")
+    from references.capytaine_wigley import wigley_catamaran_rao
+    path = wigley_database_path(request.config.cache.mkdir("wigley_catamaran_database"))
+    ours = linear_raos(load_database(path), W0, 0.0)
+    return ours, wigley_catamaran_rao(W0)
+
+
+@pytest.mark.slow
+def test_long_wave_raos_match_capytaine(both):
+    ours, cpt = both
+    k = W0**2 / 9.81
+    long_waves = W0 <= 4.5                      # wave length ≥ 1.0 L
+    for H, H3 in ((ours.heave, cpt["heave"]), (ours.pitch / k, cpt["pitch"] / k)):
+        np.testing.assert_allclose(np.abs(H[long_waves]), np.abs(H3[long_waves]), rtol=0.15)
+        dphase = np.degrees(np.angle(H[long_waves] / H3[long_waves]))
+        assert np.all(np.abs(dphase) < 15.0), dphase
+    # the largest response (long waves) agrees closely
+    assert abs(np.abs(ours.heave).max() / np.abs(cpt["heave"]).max() - 1) < 0.02
+
+
+@pytest.mark.slow
+def test_short_wave_humps_at_the_same_frequency_as_capytaine(both):
+    ours, cpt = both
+    k = W0**2 / 9.81
+    short = W0 >= 6.0                           # past the first cancellation of both
+    report = []
+    for name, H, H3 in (("heave", ours.heave, cpt["heave"]),
+                        ("pitch/(k zeta0)", ours.pitch / k, cpt["pitch"] / k)):
+        i, i3 = np.argmax(np.abs(H[short])), np.argmax(np.abs(H3[short]))
+        w, w3 = W0[short][i], W0[short][i3]
+        assert abs(w / w3 - 1) <= 0.05, (name, w, w3)
+        report.append(f"{name}: strip theory {np.abs(H[short][i]):.3f} at {w:.2f} rad/s, "
+                      f"capytaine {np.abs(H3[short][i3]):.3f} at {w3:.2f} rad/s")
+    print("\n" + "\n".join(report))
