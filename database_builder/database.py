@@ -192,6 +192,11 @@ def write_database(db: dict, path) -> None:
     f = netcdf_file(tmp, "w", version=2)
     try:
         for key, value in db["attrs"].items():
+            # scipy stores a bare Python float as 32-bit: keep ρ, g and the masses exact
+            if isinstance(value, float):
+                value = np.float64(value)
+            elif isinstance(value, (bool, int, np.integer)):
+                value = np.int32(value)
             setattr(f, key, value)
         for axis in ("x", "draught", "omega", "wavenumber"):
             f.createDimension(axis, db[axis].size)

@@ -39,7 +39,8 @@ def test_file_is_self_describing_and_readable_by_xarray(small_db):
     for attr in ("hull_name", "n_hulls", "separation", "design_draught", "mass", "lcg", "vcg",
                  "pitch_radius_of_gyration", "rho", "g", "builder_version", "max_froude_number"):
         assert attr in ds.attrs, attr
-    assert ds.attrs["n_hulls"] == 2 and ds.attrs["separation"] == pytest.approx(0.9)
+    assert ds.attrs["n_hulls"] == 2 and ds.attrs["separation"] == 0.9     # stored as float64
+    assert ds.attrs["g"] == hull.g and ds.attrs["mass"] == hull.mass
     np.testing.assert_allclose(ds["x"].values, [s.x - hull.lcg for s in hull.stations])
     ds.close()
 
