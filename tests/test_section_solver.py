@@ -8,7 +8,7 @@ from scipy import integrate
 from database_builder.hull import Station, waterline_beam
 from database_builder.green import green_function, log_panel_integrals, wave_panel_integrals
 from database_builder.section import solve_section
-from tests.references.ursell import semicircle_heave
+from references.ursell import semicircle_heave
 
 G = 9.81
 
