@@ -165,6 +165,7 @@ class CatamaranMotions(GuardedSlave):
     DEFAULT_EXPERIMENT = {"startTime": 0.0, "stopTime": 20.0, "stepSize": 0.01}
     #: largest communication step accepted [s]; larger -> fmi2Error (the "huge step" check)
     MAX_COMMUNICATION_STEP = 60.0
+    MODEL_STATE_IS_FRESH = True      # Simulator.get_state() builds new containers every call
     author = "catamaran-motions project"
     description = ("Heave and pitch of a catamaran (or monohull) in regular head waves: "
                    "quasi-non-linear time-domain strip theory (Fang, Chan & Incecik 1997) on a "
@@ -251,8 +252,9 @@ class CatamaranMotions(GuardedSlave):
     # ------------------------------------------------------------------ helpers
     def _copy_outputs(self):
         out = self.sim.outputs()
+        d = self.__dict__
         for name in REAL_OUTPUTS:
-            setattr(self, name, out[name])
+            d[name] = out[name]
         for name in INTEGER_OUTPUTS:
             value = out[name]
-            setattr(self, name, int(value) if math.isfinite(value) else -1)
+            d[name] = int(value) if math.isfinite(value) else -1

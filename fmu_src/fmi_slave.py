@@ -384,6 +384,9 @@ class GuardedSlave(Fmi2Slave):
     """
 
     VARIABLES: ClassVar[Sequence[FmuVariable]] = ()
+    #: True if ``model_get_state`` returns new containers each call (no defensive copy needed
+    #: for the per-step rollback snapshot)
+    MODEL_STATE_IS_FRESH: ClassVar[bool] = False
     #: largest communication step accepted (s); larger -> error (subclasses may override)
     MAX_COMMUNICATION_STEP: ClassVar[float] = 1.0e3
     #: relative tolerance on currentCommunicationPoint == internal time
@@ -405,6 +408,11 @@ class GuardedSlave(Fmi2Slave):
         self.fmu_stop_time: Optional[float] = None
         for var in self.VARIABLES:
             self._register_table_variable(var)
+        self._real_attr_by_vr = {vr: var.attribute for vr, var in self._table.items()
+                                 if var.type == "Real"}
+        self._all_output_attrs = tuple(v.attribute for v in self.VARIABLES
+                                       if v.causality == "output")
+        self._real_output_attrs = tuple(self.output_attributes())
         self._guard("fmi2Instantiate", self.model_setup)
 
     # ---------------------------------------------------------------- registration
@@ -542,23 +550,42 @@ class GuardedSlave(Fmi2Slave):
         if not math.isfinite(t) or abs(t - self.fmu_time) > tol:
             return self.fail(f"currentCommunicationPoint = {t!r} differs from the FMU time "
                              f"{self.fmu_time!r}")
-        snapshot = self._snapshot()
+        snapshot = self._step_snapshot()
         try:
             self.model_step(self.fmu_time, step_size)
         except Exception as exc:  # noqa: BLE001
-            self._restore(snapshot, keep_error=False)
+            self._step_restore(snapshot)
             return self.fail(f"step from t = {t!r} s by {dt!r} s failed: {exc}")
         bad = self._non_finite_outputs()
         if bad:
-            self._restore(snapshot, keep_error=False)
+            self._step_restore(snapshot)
             return self.fail(f"step from t = {t!r} s by {dt!r} s produced non-finite outputs "
                              f"({', '.join(bad)}); outputs kept at t = {t!r} s")
         self.fmu_time = t + step_size
         return True
 
+    # rollback of a failed step: model_step may change only the outputs and the model state
+    def _step_snapshot(self) -> tuple:
+        d = self.__dict__
+        state = self.model_get_state()
+        if not self.MODEL_STATE_IS_FRESH:
+            state = fast_copy(state)
+        return [d[a] for a in self._all_output_attrs], state
+
+    def _step_restore(self, snapshot: tuple):
+        values, state = snapshot
+        self.__dict__.update(zip(self._all_output_attrs, values))
+        self.model_set_state(fast_copy(state))
+
     def _non_finite_outputs(self) -> list:
+        d = self.__dict__
+        try:
+            if math.isfinite(sum([d[a] for a in self._real_output_attrs])):
+                return []                     # fast path: NaN and inf propagate through sum
+        except (TypeError, KeyError):
+            pass
         bad = []
-        for attr in self.output_attributes():
+        for attr in self._real_output_attrs:
             value = getattr(self, attr)
             try:
                 if not math.isfinite(float(value)):
@@ -572,8 +599,13 @@ class GuardedSlave(Fmi2Slave):
 
     # ---------------------------------------------------------------- getters / setters
     def get_real(self, vrs):
-        return self._guard("fmi2GetReal", super().get_real, vrs,
-                           default=[0.0] * len(vrs))
+        try:                                  # fast path: table variables are plain attributes
+            d = self.__dict__
+            attrs = self._real_attr_by_vr
+            return [float(d[attrs[vr]]) for vr in vrs]
+        except Exception:  # noqa: BLE001 - unknown reference etc.: the checked path says why
+            return self._guard("fmi2GetReal", super().get_real, vrs,
+                               default=[0.0] * len(vrs))
 
     def get_integer(self, vrs):
         return self._guard("fmi2GetInteger", super().get_integer, vrs, default=[0] * len(vrs))
