@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Co-simulation with the Open Simulation Platform (libcosimpy): catamaran + ride control.
 
-    python build.py --no-demo                 # writes dist/CatamaranMotions.fmu, dist/RideControl.fmu
+    python build.py --no-demo                # dist/CatamaranMotions.fmu, dist/RideControl.fmu
     python examples/cosim_ride_control.py     # free vs controlled heave and pitch, plot
 
 Two FMUs, coupled through libcosimpy connections (fixed-step master, step 10 ms):
@@ -88,7 +88,8 @@ def main(argv=None):
     p.add_argument("--pitch-gain", type=float, default=100.0, help="c5 [N m s/rad]")
     p.add_argument("--stop", type=float, default=20.0)
     p.add_argument("--step", type=float, default=0.01)
-    p.add_argument("--plot", default=None, help="plot file (default: <dist>/cosim_ride_control.png)")
+    p.add_argument("--plot", default=None,
+                   help="plot file (default: <dist>/cosim_ride_control.png)")
     a = p.parse_args(argv)
     dist = Path(a.dist)
     hull_fmu, ride_fmu = dist / "CatamaranMotions.fmu", dist / "RideControl.fmu"
