@@ -10,7 +10,7 @@ Steps (progress printed):
 1. load and validate the hull file (docs/hull_format.md);
 2. build the sectional database with ``database_builder`` - or reuse it from the cache
    ``.cache/databases/`` next to this file, keyed by a hash of the hull file's contents, the grid
-   options and the builder version;
+   options and the builder (version and source files);
 3. write ``<out>/CatamaranMotions.fmu``: the slave ``fmu_src/catamaran_slave.py``, the
    ``fmu_src`` package and the database (``resources/database.nc``); modelDescription rewritten
    and validated (fmpy + FMI 2.0 XSD), status shim on Linux (see docs/fmu_hosts.md);
@@ -101,12 +101,15 @@ def grid_options(args) -> dict:
 
 
 def database_key(hull_file: Path, options: dict) -> str:
-    """Hash of the hull file's contents, the grid options and the builder version."""
-    from database_builder import __version__ as builder_version  # noqa: PLC0415
+    """Hash of the hull file's contents, the grid options and the builder (its version and its
+    source files, so that a changed builder never reuses a stale database)."""
+    import database_builder  # noqa: PLC0415
     h = hashlib.sha256()
     h.update(hull_file.read_bytes())
-    h.update(json.dumps({"grid": options, "builder": builder_version},
+    h.update(json.dumps({"grid": options, "builder": database_builder.__version__},
                         sort_keys=True).encode())
+    for src in sorted(Path(database_builder.__file__).parent.glob("*.py")):
+        h.update(src.name.encode() + b"\0" + src.read_bytes())
     return h.hexdigest()[:20]
 
 
