@@ -18,6 +18,8 @@ from scipy.io import netcdf_file
 
 from . import __version__
 from .hull import (Hull, hull_length, section_area, section_centroid_z, waterline_beam)
+from fmu_src.database import VARIABLES   # the schema: one definition, used by the reader too
+
 from .section import solve_section
 
 
@@ -170,18 +172,6 @@ _UNITS = {
     "section_centroid_z": ("m", "height of the centroid of the submerged area above the baseline"),
 }
 
-_DIMS = {
-    "added_mass": ("x", "draught", "omega"),
-    "radiation_damping": ("x", "draught", "omega"),
-    "froude_krylov": ("x", "draught", "wavenumber"),
-    "diffraction_re": ("x", "draught", "omega", "wavenumber"),
-    "diffraction_im": ("x", "draught", "omega", "wavenumber"),
-    "waterline_beam": ("x", "draught"),
-    "section_area": ("x", "draught"),
-    "section_centroid_z": ("x", "draught"),
-}
-
-
 def write_database(db: dict, path) -> None:
     """Write the database as NetCDF classic (64-bit offset), readable by scipy and xarray."""
     variables = dict(db["data"])
@@ -203,7 +193,7 @@ def write_database(db: dict, path) -> None:
             v = f.createVariable(axis, "d", (axis,))
             v[:] = db[axis]
             v.units, v.long_name = _UNITS[axis]
-        for name, dims in _DIMS.items():
+        for name, dims in VARIABLES.items():
             v = f.createVariable(name, "d", dims)
             v[:] = variables[name]
             v.units, v.long_name = _UNITS[name]

@@ -121,16 +121,7 @@ def synthetic_database_arrays(n_stations=21, n_draught=18, omega=None, wavenumbe
     return coords, data, attrs
 
 
-_DIMS = {
-    "added_mass": ("x", "draught", "omega"),
-    "radiation_damping": ("x", "draught", "omega"),
-    "froude_krylov": ("x", "draught", "wavenumber"),
-    "diffraction_re": ("x", "draught", "omega", "wavenumber"),
-    "diffraction_im": ("x", "draught", "omega", "wavenumber"),
-    "waterline_beam": ("x", "draught"),
-    "section_area": ("x", "draught"),
-    "section_centroid_z": ("x", "draught"),
-}
+from fmu_src.database import VARIABLES as _DIMS  # noqa: E402  (the schema's one definition)
 
 
 def write_database_file(path, coords, data, attrs, drop=()):

@@ -8,31 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from fmu_src.database import load_database
 from fmu_src.frequency_domain import linear_raos, linear_system, phase_lead_deg
 from fmu_src.model import (HullModel, SimulationError, Simulator, exciting_force_coefficients,
                            strip_theory_coefficients)
-from synthetic_database import (complex_ratio_errors, steady_state, wigley_database_path,
-                                write_synthetic_database)
-
-
-@pytest.fixture(scope="session")
-def wigley_db(request):
-    path = wigley_database_path(request.config.cache.mkdir("wigley_catamaran_database"))
-    if path is None:
-        pytest.skip("database_builder not available: no Wigley database")
-    return load_database(path)
-
-
-@pytest.fixture(scope="session")
-def transom_db(tmp_path_factory):
-    return load_database(write_synthetic_database(
-        tmp_path_factory.mktemp("db") / "transom.nc", transom=True))
-
-
-@pytest.fixture(scope="session")
-def syn_db(tmp_path_factory):
-    return load_database(write_synthetic_database(tmp_path_factory.mktemp("db") / "syn.nc"))
+from synthetic_database import complex_ratio_errors, steady_state
 
 
 def speed(db, fn):

@@ -14,28 +14,13 @@ import pytest
 from scipy.interpolate import PchipInterpolator
 
 from fmu_src.database import load_database
-from fmu_src.frequency_domain import linear_raos
 from fmu_src.model import (OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError, Simulator,
                            exciting_force_coefficients, hydrostatic_force_terms, lookup,
                            ramp_factor, strip_theory_coefficients, weight_rows)
-from synthetic_database import (complex_ratio_errors, steady_state, wigley_database_path,
-                                write_synthetic_database)
+from synthetic_database import complex_ratio_errors, steady_state, write_synthetic_database
 
 FROUDE_NUMBERS = (0.0, 0.226, 0.677)
 REPORT = {}
-
-
-@pytest.fixture(scope="session")
-def syn_db(tmp_path_factory):
-    return load_database(write_synthetic_database(tmp_path_factory.mktemp("db") / "syn.nc"))
-
-
-@pytest.fixture(scope="session")
-def wigley_db(request):
-    path = wigley_database_path(request.config.cache.mkdir("wigley_catamaran_database"))
-    if path is None:
-        pytest.skip("database_builder not available: no Wigley database")
-    return load_database(path)
 
 
 def speed(db, fn):

@@ -1,0 +1,25 @@
+"""Databases shared by the physics tests: the real Wigley catamaran database built by the
+builder (cached by content hash in pytest's cache) and synthetic databases of analytic sections."""
+import pytest
+
+from fmu_src.database import load_database
+from synthetic_database import wigley_database_path, write_synthetic_database
+
+
+@pytest.fixture(scope="session")
+def wigley_db(request):
+    path = wigley_database_path(request.config.cache.mkdir("wigley_catamaran_database"))
+    if path is None:
+        pytest.skip("database_builder not available: no Wigley database")
+    return load_database(path)
+
+
+@pytest.fixture(scope="session")
+def syn_db(tmp_path_factory):
+    return load_database(write_synthetic_database(tmp_path_factory.mktemp("db") / "syn.nc"))
+
+
+@pytest.fixture(scope="session")
+def transom_db(tmp_path_factory):
+    return load_database(write_synthetic_database(
+        tmp_path_factory.mktemp("db") / "transom.nc", transom=True))
