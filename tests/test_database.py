@@ -9,7 +9,7 @@ import xarray as xr
 from scipy.io import netcdf_file
 
 from database_builder.database import build_database, default_grid, write_database
-from database_builder.hull import load_hull, section_area, waterline_beam, wigley_catamaran
+from database_builder.hull import section_area, waterline_beam, wigley_catamaran
 from database_builder.section import solve_section
 
 NAMES = ["added_mass", "radiation_damping", "froude_krylov", "diffraction_re", "diffraction_im",

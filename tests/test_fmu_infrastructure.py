@@ -12,7 +12,6 @@ import os
 import shutil
 import subprocess
 import sys
-from ctypes import byref
 from pathlib import Path
 
 import numpy as np
