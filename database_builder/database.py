@@ -119,6 +119,13 @@ def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = N
     }
 
 
+def _single_threaded_blas():
+    """One BLAS thread per worker process: the workers already use every core, and OpenBLAS
+    threads on top of them only contend (measured: 11.5 s → 8.9 s for the Wigley database)."""
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(1)
+
+
 def _map(tasks, workers, progress):
     bar = None
     if progress:
@@ -131,7 +138,7 @@ def _map(tasks, workers, progress):
             if bar:
                 bar.update()
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with ProcessPoolExecutor(max_workers=workers, initializer=_single_threaded_blas) as pool:
             for r in pool.map(_solve_task, tasks, chunksize=4):
                 out.append(r)
                 if bar:
