@@ -12,35 +12,15 @@ relative to the incident wave elevation at the origin (capytaine's convention fo
 """
 from __future__ import annotations
 
-import contextlib
-import logging
-
 import numpy as np
 
 import capytaine as cpt
 
+from .capytaine_twin import _orient_outward, _quad_grid, _quiet_capytaine as _quiet
+
 __all__ = ["wigley_catamaran_body", "wigley_catamaran_rao"]
 
 L, B, T = 3.0, 0.3, 0.1875
-
-
-def _quad_grid(nu, nv):
-    faces = []
-    for i in range(nu):
-        for j in range(nv):
-            a = i * (nv + 1) + j
-            faces.append([a, a + nv + 1, a + nv + 2, a + 1])
-    return np.asarray(faces)
-
-
-def _orient(vertices, faces, outward):
-    v = vertices[faces]
-    c = v.mean(axis=1)
-    n = np.cross(v[:, 2] - v[:, 0], v[:, 3] - v[:, 1])
-    flip = np.einsum("ij,ij->i", n, outward(c)) < 0
-    faces = faces.copy()
-    faces[flip] = faces[flip][:, ::-1]
-    return faces
 
 
 def _quarter(n_x, n_girth, y_c):
@@ -53,9 +33,10 @@ def _quarter(n_x, n_girth, y_c):
     half_beam = 0.5 * B * (1 - (2 * X / L) ** 2) * (1 - (Z / T) ** 2)
     Y = y_c + np.sign(S) * half_beam
     vert = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
-    faces = _quad_grid(n_x, 2 * n_girth)
-    faces = _orient(vert, faces, lambda c: np.column_stack(
-        [np.zeros(len(c)), c[:, 1] - y_c, np.zeros(len(c))]) + 1e-9 * np.array([0, 0, -1.0]))
+    faces = _quad_grid(vert, n_x, 2 * n_girth)
+    # outward: away from the demi-hull's centre plane (and down at the keel)
+    faces = _orient_outward(vert, faces, lambda c: np.column_stack(
+        [c[:, 0], np.full(len(c), y_c), c[:, 2] + 1e-9]))
     # drop the degenerate faces at the stem (zero area) so capytaine sees a clean mesh
     v = vert[faces]
     area = 0.5 * np.linalg.norm(np.cross(v[:, 2] - v[:, 0], v[:, 3] - v[:, 1]), axis=1)
@@ -65,20 +46,9 @@ def _quarter(n_x, n_girth, y_c):
     XL, EL = np.meshgrid(xs[:-1], eta, indexing="ij")                   # stop short of the stem
     YL = y_c + EL * 0.5 * B * (1 - (2 * XL / L) ** 2)
     lv = np.column_stack([XL.ravel(), YL.ravel(), np.zeros(XL.size)])
-    lf = _quad_grid(n_x - 1, n_y)
+    lf = _quad_grid(lv, n_x - 1, n_y)
     lid = cpt.Mesh(lv, lf, name="wigley_lid_quarter")
     return hull, lid, zs
-
-
-@contextlib.contextmanager
-def _quiet():
-    lg = logging.getLogger("capytaine")
-    old = lg.level
-    lg.setLevel(logging.ERROR)
-    try:
-        yield
-    finally:
-        lg.setLevel(old)
 
 
 def wigley_catamaran_body(n_x=24, n_girth=6, separation=0.9, rho=1000.0, g=9.81):

@@ -339,6 +339,19 @@ def _gauss(n, lo, hi):
     return 0.5 * (hi - lo) * t + 0.5 * (hi + lo), 0.5 * (hi - lo) * w
 
 
+def _fit_body_condition(fields, er_x, er_y, n_z, wq, a, rho, omega):
+    """Weighted least-squares fit of the basis to dphi/dn = n_z on the wetted arc (Gauss
+    weights wq), and a33, b33 of the whole section (the arc is half of it by symmetry)."""
+    A = np.column_stack([f.dx * er_x + f.dy * er_y for f in fields])
+    Phi = np.column_stack([f.phi for f in fields])
+    rhs = n_z.astype(complex)
+    sw = np.sqrt(wq)
+    coef, *_ = np.linalg.lstsq(A * sw[:, None], rhs * sw, rcond=None)
+    res = np.sqrt(np.sum(wq * np.abs(A @ coef - rhs) ** 2) / np.sum(wq))
+    I = 2.0 * np.sum(wq * (Phi @ coef) * n_z) * a     # both halves / both hulls
+    return coef, res, -rho * I.real, -rho * omega * I.imag
+
+
 def semicircle_heave_full(K_a, rho=1.0, a=1.0, g=9.81, n_multipoles=16, n_points=None):
     """Heaving semicircle of radius a (centre on z = 0): full :class:`MultipoleSolution`."""
     K_a = float(K_a)
@@ -360,16 +373,7 @@ def semicircle_heave_full(K_a, rho=1.0, a=1.0, g=9.81, n_multipoles=16, n_points
     for m in range(1, N + 1):
         fields.append(multipole_field(X, Y, K, a, 2 * m, "cos"))
         labels.append(f"cos{2 * m}")
-    A = np.column_stack([f.dx * er_x + f.dy * er_y for f in fields])
-    Phi = np.column_stack([f.phi for f in fields])
-    rhs = n_z.astype(complex)
-    sw = np.sqrt(wq)
-    coef, *_ = np.linalg.lstsq(A * sw[:, None], rhs * sw, rcond=None)
-    res = np.sqrt(np.sum(wq * np.abs(A @ coef - rhs) ** 2) / np.sum(wq))
-    phi3 = Phi @ coef
-    I = 2.0 * np.sum(wq * phi3 * n_z) * a          # both quarters
-    a33 = -rho * I.real
-    b33 = -rho * omega * I.imag
+    coef, res, a33, b33 = _fit_body_condition(fields, er_x, er_y, n_z, wq, a, rho, omega)
     amp = K * np.pi * abs(coef[0])
     return MultipoleSolution(K_a, omega, rho, a, g, a33, b33, amp, coef, labels, res,
                              info=dict(n_points=M, n_multipoles=N, n_hulls=1))
@@ -424,16 +428,7 @@ def twin_semicircle_heave_full(K_a, separation_over_a, rho=1.0, a=1.0, g=9.81,
         fields.append(both(multipole_field(x - d, Y, K, a, 2 * m + 1, "sin"),
                            multipole_field(-x - d, Y, K, a, 2 * m + 1, "sin")))
         labels.append(f"sin{2 * m + 1}")
-    A = np.column_stack([f.dx * er_x + f.dy * er_y for f in fields])
-    Phi = np.column_stack([f.phi for f in fields])
-    rhs = n_z.astype(complex)
-    sw = np.sqrt(wq)
-    coef, *_ = np.linalg.lstsq(A * sw[:, None], rhs * sw, rcond=None)
-    res = np.sqrt(np.sum(wq * np.abs(A @ coef - rhs) ** 2) / np.sum(wq))
-    phi3 = Phi @ coef
-    I = 2.0 * np.sum(wq * phi3 * n_z) * a          # both hulls
-    a33 = -rho * I.real
-    b33 = -rho * omega * I.imag
+    coef, res, a33, b33 = _fit_body_condition(fields, er_x, er_y, n_z, wq, a, rho, omega)
     c0, d0 = coef[0], coef[1]
     C = 2 * c0 * math.cos(K * d) + 2 * K * d0 * math.sin(K * d)
     amp = K * np.pi * abs(C)
