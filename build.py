@@ -16,8 +16,8 @@ Steps (progress printed):
    and validated (fmpy + FMI 2.0 XSD), status shim on Linux (see docs/fmu_hosts.md);
 4. write ``<out>/RideControl.fmu`` (heave_force = -heave_gain*heave_velocity, pitch_moment =
    -pitch_gain*pitch_velocity), the second FMU of ``examples/cosim_ride_control.py``;
-5. unless ``--no-demo``: run the FMU with fmpy (default: Fn 0.226, w0 6.5 rad/s, zeta0 3 cm,
-   quasi_nonlinear, 20 s), print the heave and pitch amplitudes and plot ``<out>/demo.png``.
+5. unless ``--no-demo``: run the FMU with fmpy (default: the paper's Fig. 1 condition, Fn 0,
+   w0 4.75 rad/s, zeta0 4.5 cm, quasi_nonlinear, 20 s), print the heave and pitch amplitudes and plot ``<out>/demo.png``.
 """
 from __future__ import annotations
 
@@ -83,9 +83,9 @@ def parse_args(argv=None):
     p.add_argument("--no-ride-control", action="store_true", help="do not build RideControl.fmu")
     d = p.add_argument_group("demonstration")
     d.add_argument("--no-demo", action="store_true", help="skip the fmpy demonstration")
-    d.add_argument("--demo-froude", type=float, default=0.226, help="Froude number")
-    d.add_argument("--demo-frequency", type=float, default=6.5, help="wave frequency w0 [rad/s]")
-    d.add_argument("--demo-amplitude", type=float, default=0.03, help="wave amplitude [m]")
+    d.add_argument("--demo-froude", type=float, default=0.0, help="Froude number")
+    d.add_argument("--demo-frequency", type=float, default=4.75, help="wave frequency w0 [rad/s]")
+    d.add_argument("--demo-amplitude", type=float, default=0.045, help="wave amplitude [m]")
     d.add_argument("--demo-mode", default="quasi_nonlinear",
                    choices=("linear", "quasi_nonlinear"))
     d.add_argument("--demo-duration", type=float, default=20.0, help="simulated time [s]")
