@@ -32,7 +32,7 @@ __all__ = [
     "wigley_catamaran", "wigley_monohull",
     "wetted_contour", "waterline_beam", "section_area", "section_centroid_z",
     "is_zero_beam", "mirror_half_contour", "hull_length", "displaced_volume",
-    "centre_of_buoyancy_x",
+    "centre_of_buoyancy_x", "contour_problem",
 ]
 
 
@@ -319,9 +319,12 @@ def _intersection_problem(y: np.ndarray, z: np.ndarray) -> str | None:
     return None
 
 
-def _geometry_problem(st: Station, index: int, n_stations: int) -> str | None:
-    """Shape checks of one contour, most basic first."""
-    y, z = st.y, st.z
+def contour_problem(y, z) -> str | None:
+    """What is wrong with one demi-hull contour (y, z), or None: the shape checks of the hull
+    file, most basic first (also used by the section solver on contours given directly)."""
+    y, z = np.asarray(y, dtype=float), np.asarray(z, dtype=float)
+    if y.shape != z.shape or y.ndim != 1 or y.size < 2:
+        return "contour needs y and z of the same length, at least 2 points"
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(z))):
         return "contour has a non-finite coordinate"
     if np.any(z < 0):
@@ -334,9 +337,17 @@ def _geometry_problem(st: Station, index: int, n_stations: int) -> str | None:
     problem = _monotonic_problem(z)
     if problem:
         return problem
-    if not is_zero_beam(st):
+    if not np.all(y == 0.0):
         return _intersection_problem(y, z)
-    if index not in (0, n_stations - 1):
+    return None
+
+
+def _geometry_problem(st: Station, index: int, n_stations: int) -> str | None:
+    """Shape checks of one station's contour, most basic first."""
+    problem = contour_problem(st.y, st.z)
+    if problem:
+        return problem
+    if is_zero_beam(st) and index not in (0, n_stations - 1):
         return "zero-beam contour (all y = 0) is only allowed for the first and last stations"
     return None
 

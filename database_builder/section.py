@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .green import log_panel_integrals, wave_panel_integrals
-from .hull import Station, wetted_contour
+from .hull import Station, contour_problem, wetted_contour
 
 
 class SectionGeometryError(ValueError):
@@ -286,6 +286,12 @@ def solve_section(y, z, draught, separation, omega, wavenumber=(), rho=1025.0, g
         raise ValueError(f"wavenumber must be non-negative and finite, got {wavenumber}")
     if n_panels < 4:
         raise ValueError(f"n_panels must be at least 4, got {n_panels}")
+    problem = contour_problem(y, z)
+    if problem:
+        raise SectionGeometryError(f"section contour: {problem}")
+    if not np.isfinite(draught) or draught < 0:
+        raise ValueError(f"draught must be finite and >= 0 (height above the baseline), "
+                         f"got {draught}")
     sides = 1 if separation <= 0.0 else 2
     lid = None if remove_irregular_frequencies else 0
     fine = _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, sides * n_panels,

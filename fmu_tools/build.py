@@ -18,7 +18,6 @@ becomes the shim and pythonfmu's binary moves to ``binaries/linux64/pythonfmu-ex
 """
 from __future__ import annotations
 
-import importlib
 import shutil
 import sys
 import tempfile

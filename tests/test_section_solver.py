@@ -7,7 +7,7 @@ from scipy import integrate
 
 from database_builder.hull import Station, waterline_beam
 from database_builder.green import green_function, log_panel_integrals, wave_panel_integrals
-from database_builder.section import solve_section
+from database_builder.section import SectionGeometryError, solve_section
 from references.ursell import semicircle_heave
 
 G = 9.81
@@ -199,6 +199,16 @@ def test_dry_and_degenerate_sections_give_zero():
     assert r.added_mass[0] == 0 and r.froude_krylov[0] == 0
     r = solve_section(np.zeros(5), np.linspace(0, 0.3, 5), 0.2, 0.9, [3.0], [1.0])
     assert r.added_mass[0] == 0
+
+
+def test_bad_contours_are_rejected_with_a_clear_message():
+    with pytest.raises(SectionGeometryError, match="intersects itself"):
+        solve_section([-0.1, 0.1, -0.1, 0.1], [0.3, 0.0, 0.0, 0.3], 0.1, 0.9, [3.0])
+    with pytest.raises(SectionGeometryError, match="not single-valued in z"):
+        solve_section([-0.1, -0.1, 0.0, 0.1, 0.1], [0.3, 0.0, 0.1, 0.0, 0.3], 0.1, 0.9, [3.0])
+    y, z = semicircle()
+    with pytest.raises(ValueError, match="draught must be finite"):
+        solve_section(y, z, np.nan, 0.0, [1.0])
 
 
 def test_bad_frequencies_are_rejected_with_a_clear_message():
