@@ -17,7 +17,8 @@ import numpy as np
 from scipy.io import netcdf_file
 
 from . import __version__
-from .hull import (Hull, hull_length, section_area, section_centroid_z, waterline_beam)
+from .hull import (Hull, hull_length, is_zero_beam, section_area, section_centroid_z,
+                   waterline_beam)
 from fmu_src.database import VARIABLES   # the schema: one definition, used by the reader too
 
 from .section import solve_section
@@ -64,19 +65,12 @@ def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_o
                 int(n_panels))
 
 
-def _contour(hull: Hull, i: int):
-    st = hull.stations[i]
-    return st.y, st.z
-
-
 def _solve_task(args):
-    y, z, draughts, separation, omega, wavenumber, rho, g, n_panels = args
-    out = []
-    for d in draughts:
-        r = solve_section(y, z, d, separation, omega, wavenumber, rho=rho, g=g,
-                          n_panels=n_panels)
-        out.append((r.added_mass, r.radiation_damping, r.froude_krylov, r.diffraction))
-    return out
+    """One section at one draught (a task of the worker pool)."""
+    y, z, draught, separation, omega, wavenumber, rho, g, n_panels = args
+    r = solve_section(y, z, draught, separation, omega, wavenumber, rho=rho, g=g,
+                      n_panels=n_panels)
+    return r.added_mass, r.radiation_damping, r.froude_krylov, r.diffraction
 
 
 def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = None,
@@ -91,19 +85,17 @@ def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = N
         "diffraction": np.zeros((nx, nd, nw, nk), complex),
     }
     tasks, where = [], []
-    for i in range(nx):
-        y, z = _contour(hull, i)
-        if np.all(y == 0.0):
+    for i, st in enumerate(hull.stations):
+        if is_zero_beam(st):
             continue          # zero-beam end station: nothing to solve
         for j in range(nd):   # one task per section and draught: even load on the workers
-            tasks.append((y, z, grid.draught[j:j + 1], hull.separation, grid.omega,
+            tasks.append((st.y, st.z, grid.draught[j], hull.separation, grid.omega,
                           grid.wavenumber, hull.rho, hull.g, grid.n_panels))
             where.append((i, j))
     workers = workers or min(2, os.cpu_count() or 1)
     t0 = time.perf_counter()
     results = _map(tasks, workers, progress)
-    for (i, j), res in zip(where, results):
-        a, b, fk, fd = res[0]
+    for (i, j), (a, b, fk, fd) in zip(where, results):
         data["added_mass"][i, j] = a
         data["radiation_damping"][i, j] = b
         data["froude_krylov"][i, j] = fk

@@ -25,42 +25,7 @@ integrated analytically too, so every panel integral is exact for constant sourc
 from __future__ import annotations
 
 import numpy as np
-from scipy import special
-
-EULER_GAMMA = float(np.euler_gamma)
-
-try:  # fast vectorised evaluation, when available
-    from .expint import exp_e1 as _exp_e1_fast, exp_e1_plus_log as _exp_e1_plus_log_fast
-except ImportError:  # pragma: no cover - fallback to scipy
-    _exp_e1_fast = None
-    _exp_e1_plus_log_fast = None
-
-
-def exp_e1(z):
-    """Q(z) = e^z E1(z) for Re z ≤ 0, Im z ≥ 0 (branch from Im z → +0 on the negative axis)."""
-    z = np.asarray(z, dtype=complex)
-    if _exp_e1_fast is not None:
-        return _exp_e1_fast(z)
-    return np.exp(z) * special.exp1(z)
-
-
-def exp_e1_plus_log(z):
-    """P(z) = e^z E1(z) + ln z, finite at z = 0 where it equals −γ."""
-    z = np.asarray(z, dtype=complex)
-    if _exp_e1_plus_log_fast is not None:
-        return _exp_e1_plus_log_fast(z)
-    out = np.empty_like(z)
-    small = np.abs(z) < 1e-3
-    zs = z[small]
-    # E1(z) + ln z = −γ + z − z²/4 + z³/18 − ...; P = e^z (E1 + ln z) + (1 − e^z) ln z
-    h = -EULER_GAMMA + zs - zs**2 / 4 + zs**3 / 18
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lz = np.where(zs == 0, 0.0, np.log(np.where(zs == 0, 1.0, zs)))
-    out[small] = np.exp(zs) * h + (1 - np.exp(zs)) * lz
-    zl = z[~small]
-    out[~small] = np.exp(zl) * special.exp1(zl) + np.log(zl)
-    return out
-
+from .expint import exp_e1, exp_e1_plus_log   # Q(z) = e^z E1(z) and P(z) = Q(z) + ln z
 
 # ---------------------------------------------------------------------------------------------
 # point values (tests, far field)

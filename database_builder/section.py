@@ -138,12 +138,9 @@ def panel_section(y, z, draught, separation, n_body=40, n_lid=None):
     girth = np.hypot(np.diff(wy), np.diff(wz)).sum()
     if girth <= 1e-9 * max(1.0, abs(draught)) or (width <= 0 and girth <= 1e-6):
         return None
-    if mono:
-        k = np.arange(n_body + 1)
-        frac = np.sin(0.5 * np.pi * k / n_body)            # cluster at the waterline
-    else:
-        k = np.arange(n_body + 1)
-        frac = 0.5 * (1.0 - np.cos(np.pi * k / n_body))      # cluster at both waterlines
+    k = np.arange(n_body + 1) / n_body
+    # nodes cluster at the waterline (monohull half) or at both waterlines (demi-hull)
+    frac = np.sin(0.5 * np.pi * k) if mono else 0.5 * (1.0 - np.cos(np.pi * k))
     ny, nz = _resample(wy, wz, frac)
     offset = 0.0 if mono else 0.5 * separation
     ny = ny + offset
@@ -153,7 +150,7 @@ def panel_section(y, z, draught, separation, n_body=40, n_lid=None):
     if width > 1e-9 * girth and n_lid > 0:
         y_in = 0.0 if mono else ny[0]
         y_out = ny[-1]
-        # lid ordered so that its normal (t_z, −t_y) points up, out of the interior: y decreasing
+        # lid nodes from the outboard to the inboard waterline (only potentials are used there)
         ly = y_out + (y_in - y_out) * 0.5 * (1.0 - np.cos(np.pi * np.arange(n_lid + 1) / n_lid))
         lz = np.zeros_like(ly)
     else:
