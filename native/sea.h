@@ -1,0 +1,93 @@
+/* Irregular head seas with memory-effect radiation: the C99 port of fmu_src/sea_state.py
+ * (wave components: spectra, equal-energy bins, numpy's default_rng), fmu_src/
+ * irregular_excitation.py (per-speed excitation tables, summed exciting force),
+ * fmu_src/memory_radiation.py (state read-out of the passive fit, which the build computes and
+ * writes into the database resource, docs/native_fmu.md) and fmu_src/sea_simulator.py
+ * (SeaSimulator: equations of motion, RK4 on the motion and the memory states, outputs, state).
+ * Conventions and messages as there; model.c's regular-wave path is not used here except for
+ * the hull (CatHull: at-rest draught, restoring matrix) and the static lookup tables. */
+#ifndef CATAMARAN_SEA_H
+#define CATAMARAN_SEA_H
+
+#include <stddef.h>
+#include "model.h"
+
+/* sea_state (fmu_src/sea_state.py SEA_STATES, in that order) */
+enum { CAT_SEA_REGULAR = 0, CAT_SEA_JONSWAP, CAT_SEA_PIERSON_MOSKOWITZ, CAT_SEA_TABLE };
+#define CAT_DROPPED_ENERGY_WARNING 0.01     /* sea_state.DROPPED_ENERGY_WARNING */
+
+/* WaveComponents */
+typedef struct {
+    int n;
+    double *frequency, *amplitude, *phase;    /* omega0 [rad/s], a [m], phi [rad] */
+    double dropped_energy_fraction, peak_frequency;
+} CatWaves;
+
+void cat_waves_free(CatWaves *w);
+/* make_sea for the (lo, hi) frequency range of the database; 0 or -1 with the message */
+int cat_spectrum_components(double hs, double tp, double gamma, int n, long long seed,
+                            double lo, double hi, CatWaves *w, char *err);
+int cat_table_components(const char *path, double lo, double hi, CatWaves *w, char *err);
+int cat_regular_component(double amplitude, double frequency, CatWaves *w);
+
+/* SeaSimulator parameters (its keyword arguments) */
+typedef struct {
+    int sea_state, mode, froude_krylov_form;
+    double wave_amplitude, wave_frequency, significant_wave_height, peak_period;
+    double peak_enhancement;
+    long long wave_seed;
+    int wave_components;
+    const char *wave_table;
+    double forward_speed, ramp_periods, sinkage, trim, max_step_fraction, point_x;
+} CatSeaParams;
+
+/* the plain-data part of the FMU state (SeaSimulator.get_state); theta_ref[n_components] and
+ * the memory states (re, im)[n_memory] follow it in a state buffer */
+typedef struct {
+    double time, t_ref, y[4], ext3, ext5, ramp_duration, forward_speed;
+    double wave_amplitude, wave_frequency;
+    long clamp_events;
+    int n_components, n_memory;
+} CatSeaState;
+
+typedef struct {
+    const CatDatabase *db;
+    CatHull hull;
+    CatTables stat;                 /* HullModel.prepare at mid frequency: static lookup */
+    int have_hull, have_stat;
+    CatSeaParams p;
+    char wave_table[4096];
+    CatWaves sea;
+    /* memory fit (database resource): states per station ns (the last one the integral of V),
+     * poles (n_x, ns), read-out rows (n_x * n_lv, 2 nr) of (a_inf, rho[ns], m[ns]) as (re, im)
+     * value then slope to the next level */
+    int ns, nr, nlev;
+    double *pole_re, *pole_im, *rad, *rad_rest;     /* rad_rest: (n_x, nr) (re, im) at rest */
+    double *wb;                     /* (4, n_x): w, w x, e, e x */
+    double *wxx;                    /* w x^2 */
+    /* per forward speed (_prepare_speed) */
+    int L;                          /* row length 4 n or 6 n */
+    double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
+    double *wave;                   /* (n_x * n_lv, 2 L) rows, value then slope */
+    double *Y_rest;                 /* (4, L) */
+    double peak_we, k_peak, h3_rest, h5_rest, hmax, C[4];
+    /* state */
+    CatSeaState st;
+    double *theta_ref, *Xre, *Xim;
+    /* work */
+    double *phase0, *cs, *cq, *row, *ainf, *rho, *mm, *Vs, *work;
+    double *Kre[4], *Kim[4], *Sre, *Sim;
+    void *snapshot;                 /* cat_sea_state_size bytes: rollback of a failed step */
+} CatSea;
+
+int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *err);
+void cat_sea_free(CatSea *s);
+int cat_sea_set_forward_speed(CatSea *s, double U, char *err);
+int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err);
+int cat_sea_step(CatSea *s, double dt, char *err);
+void cat_sea_outputs(CatSea *s, double out[N_OUTPUTS]);
+size_t cat_sea_state_size(const CatSea *s);
+void cat_sea_get_state(const CatSea *s, void *buffer);
+int cat_sea_set_state(CatSea *s, const void *buffer, size_t size, char *err);
+
+#endif

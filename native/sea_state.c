@@ -1,0 +1,307 @@
+/* Wave components of a long-crested irregular head sea (fmu_src/sea_state.py; sea.h).
+ *
+ * The numbers are those of the Python reference to the last bits: numpy's default_rng
+ * (pcg64.c), np.linspace, np.trapezoid with numpy's pairwise summation, np.cumsum and np.interp
+ * are reproduced operation for operation (tests/test_native_sea.py compares the components).
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "pcg64.h"
+#include "sea.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define N_SPECTRUM 20001      /* the spectrum's cumulative energy: np.linspace(lo, hi, 20001) */
+#define N_M0 200001           /* _shape_m0: np.linspace(0.2 wp, 40 wp, 200001) */
+
+static void fail_msg(char *err, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, CAT_ERRLEN, fmt, ap);
+    va_end(ap);
+}
+
+void cat_waves_free(CatWaves *w) {
+    free(w->frequency);
+    memset(w, 0, sizeof *w);
+}
+
+static int waves_alloc(CatWaves *w, int n) {
+    memset(w, 0, sizeof *w);
+    w->frequency = malloc(3 * (size_t)(n > 0 ? n : 1) * sizeof(double));
+    if (!w->frequency) return -1;
+    w->amplitude = w->frequency + n;
+    w->phase = w->amplitude + n;
+    w->n = n;
+    return 0;
+}
+
+/* numpy's pairwise summation (add.reduce of a contiguous float64 array, initial 0) */
+static double pairwise_sum(const double *a, size_t n) {
+    if (n < 8) {
+        double res = 0.0;
+        size_t i;
+        for (i = 0; i < n; i++) res += a[i];
+        return res;
+    }
+    if (n <= 128) {
+        double r[8], res;
+        size_t i, j;
+        for (j = 0; j < 8; j++) r[j] = a[j];
+        for (i = 8; i < n - (n % 8); i += 8)
+            for (j = 0; j < 8; j++) r[j] += a[i + j];
+        res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for (; i < n; i++) res += a[i];
+        return res;
+    }
+    {
+        size_t n2 = n / 2;
+        n2 -= n2 % 8;
+        return pairwise_sum(a, n2) + pairwise_sum(a + n2, n - n2);
+    }
+}
+
+static void linspace(double a, double b, int n, double *out) {     /* np.linspace */
+    double step = (b - a) / (n - 1);
+    int i;
+    for (i = 0; i < n; i++) out[i] = i * step + a;
+    out[n - 1] = b;
+}
+
+/* un-normalised JONSWAP shape omega^-5 exp(-1.25 (wp/w)^4) gamma^r (_shape) */
+static void jonswap_shape(const double *w, int n, double tp, double gamma, double *out) {
+    double wp = 2.0 * M_PI / tp, wp2 = pow(wp, 2.0);
+    int i;
+    for (i = 0; i < n; i++) {
+        double wv = w[i], sigma, r, dw;
+        if (!(wv > 0)) { out[i] = 0.0; continue; }
+        sigma = wv <= wp ? 0.07 : 0.09;
+        dw = wv - wp;
+        r = exp(-(dw * dw) / (2.0 * (sigma * sigma) * wp2));
+        out[i] = pow(wv, -5.0) * exp(-1.25 * pow(wp / wv, 4.0)) * pow(gamma, r);
+    }
+}
+
+static double jonswap_shape_m0(double tp, double gamma) {    /* _shape_m0: np.trapezoid */
+    double wp = 2.0 * M_PI / tp, m0 = NAN;
+    double *w = malloc(3 * (size_t)N_M0 * sizeof(double)), *S, *f;
+    int i;
+    if (!w) return NAN;
+    S = w + N_M0;
+    f = S + N_M0;
+    linspace(0.2 * wp, 40.0 * wp, N_M0, w);
+    jonswap_shape(w, N_M0, tp, gamma, S);
+    for (i = 0; i < N_M0 - 1; i++) f[i] = (w[i + 1] - w[i]) * (S[i + 1] + S[i]) / 2.0;
+    m0 = pairwise_sum(f, N_M0 - 1);
+    free(w);
+    return m0;
+}
+
+/* np.interp(x, xp, fp) for increasing xp (repeated values allowed) */
+static double interp(double x, const double *xp, const double *fp, int n) {
+    int lo = 0, hi = n, j;
+    if (x < xp[0]) return fp[0];
+    if (x > xp[n - 1]) return fp[n - 1];
+    while (lo < hi) {                /* j: the last index with xp[j] <= x */
+        int mid = (lo + hi) / 2;
+        if (x < xp[mid]) hi = mid; else lo = mid + 1;
+    }
+    j = lo - 1;
+    if (j >= n - 1) return fp[n - 1];
+    if (xp[j] == x) return fp[j];
+    {
+        double slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]);
+        double r = slope * (x - xp[j]) + fp[j];
+        if (isnan(r)) {
+            r = slope * (x - xp[j + 1]) + fp[j + 1];
+            if (isnan(r) && fp[j] == fp[j + 1]) r = fp[j];
+        }
+        return r;
+    }
+}
+
+/* _check: the Python message of a value outside [lo, hi] (or (lo, hi]) */
+static int check_range(const char *name, double v, int is_int, double lo, double hi,
+                       const char *unit, int lo_open, char *err) {
+    int ok = isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+    char r[40];
+    if (ok) return 0;
+    if (is_int) snprintf(r, sizeof r, "%.0f", v); else cat_repr(v, r, sizeof r);
+    fail_msg(err, "%s = %s is outside the allowed range %s%g, %g]%s%s", name, r,
+             lo_open ? "(" : "[", lo, hi, unit[0] ? " " : "", unit);
+    return -1;
+}
+
+int cat_spectrum_components(double hs, double tp, double gamma, int n, long long seed,
+                            double lo, double hi, CatWaves *out, char *err) {
+    double wp, m0, frac_in, m0_in, dropped, amp, *w, *S, *E;
+    CatPcg64 g;
+    int i;
+    if (check_range("significant_wave_height", hs, 0, 0.0, 1e3, "m", 0, err)
+        || check_range("peak_period", tp, 0, 0.0, 1e4, "s", 1, err)
+        || check_range("peak_enhancement", gamma, 0, 1.0, 20.0, "", 0, err)
+        || check_range("wave_components", n, 1, 1, 5000, "", 0, err))
+        return -1;
+    wp = 2.0 * M_PI / tp;
+    if (!(lo < hi)) {
+        fail_msg(err, "no wave frequency lies inside the database range at this forward_speed "
+                 "(range [%.6g, %.6g] rad/s)", lo, hi);
+        return -1;
+    }
+    w = malloc(3 * (size_t)N_SPECTRUM * sizeof(double));
+    if (!w) { fail_msg(err, "out of memory"); return -1; }
+    S = w + N_SPECTRUM;
+    E = S + N_SPECTRUM;
+    m0 = pow(hs / 4.0, 2.0);
+    linspace(lo, hi, N_SPECTRUM, w);
+    {   /* jonswap_spectrum(w, 1.0, tp, gamma): alpha = (1/4)^2 / m0 of the shape */
+        double alpha = pow(1.0 / 4.0, 2.0) / jonswap_shape_m0(tp, gamma);
+        jonswap_shape(w, N_SPECTRUM, tp, gamma, S);
+        for (i = 0; i < N_SPECTRUM; i++) S[i] = alpha * S[i];
+    }
+    E[0] = 0.0;                                   /* cumulative energy (trapezoid, cumsum) */
+    for (i = 1; i < N_SPECTRUM; i++) E[i] = E[i - 1] + 0.5 * (S[i] + S[i - 1]) * (w[i] - w[i - 1]);
+    frac_in = E[N_SPECTRUM - 1] * 16.0;
+    if (!(frac_in > 1e-12)) {
+        fail_msg(err, "the spectrum (peak_period = %g s, omega_p = %.4g rad/s) has no energy "
+                 "inside the database range [%.6g, %.6g] rad/s", tp, wp, lo, hi);
+        free(w);
+        return -1;
+    }
+    dropped = 1.0 - frac_in > 0.0 ? 1.0 - frac_in : 0.0;
+    m0_in = frac_in * m0;
+    if (waves_alloc(out, n) != 0) { free(w); fail_msg(err, "out of memory"); return -1; }
+    {   /* equal-energy bins: frequency = the inverse of E/E[-1] at (j + u_j)/n */
+        double Eend = E[N_SPECTRUM - 1];
+        for (i = 0; i < N_SPECTRUM; i++) S[i] = E[i] / Eend;     /* S reused: E / E[-1] */
+        cat_pcg64_seed(&g, (unsigned long long)seed);
+        for (i = 0; i < n; i++) out->phase[i] = cat_pcg64_random(&g);     /* u, then phases */
+        for (i = 0; i < n; i++) out->frequency[i] = interp((i + out->phase[i]) / n, S, w,
+                                                          N_SPECTRUM);
+        for (i = 0; i < n; i++)                   /* rng.uniform(0, 2 pi): 0 + 2 pi u */
+            out->phase[i] = 0.0 + (2.0 * M_PI - 0.0) * cat_pcg64_random(&g);
+    }
+    amp = sqrt(2.0 * m0_in / n);
+    for (i = 0; i < n; i++) out->amplitude[i] = amp;
+    out->dropped_energy_fraction = dropped;
+    out->peak_frequency = wp;
+    free(w);
+    return 0;
+}
+
+int cat_regular_component(double amplitude, double frequency, CatWaves *w) {
+    if (waves_alloc(w, 1) != 0) return -1;
+    w->frequency[0] = frequency;
+    w->amplitude[0] = amplitude;
+    w->phase[0] = 0.0;
+    w->peak_frequency = frequency;
+    return 0;
+}
+
+/* table_components: 'frequency amplitude phase' per line, '#' comments */
+int cat_table_components(const char *path, double lo, double hi, CatWaves *out, char *err) {
+    FILE *f = path[0] ? fopen(path, "r") : NULL;
+    char line[4096];
+    double *data = NULL;
+    int rows = 0, cap = 0, cols = -1, bad = 0, i, imax = 0;
+    if (f) {   /* a directory opens on some systems: is_file() */
+        if (fgetc(f) == EOF && ferror(f)) { fclose(f); f = NULL; } else rewind(f);
+    }
+    if (!f) {
+        fail_msg(err, "wave_table = '%s' is not a readable file (a text file of "
+                 "'frequency[rad/s] amplitude[m] phase[rad]' lines)", path);
+        return -1;
+    }
+    while (fgets(line, sizeof line, f)) {
+        char *c = strchr(line, '#'), *p = line, *end;
+        double v[3];
+        int k = 0;
+        if (c) *c = 0;
+        for (;;) {
+            while (*p && isspace((unsigned char)*p)) p++;
+            if (!*p) break;
+            if (k == 3) { k = 4; break; }
+            errno = 0;
+            v[k] = strtod(p, &end);
+            if (end == p || (*end && !isspace((unsigned char)*end))) { k = -1; break; }
+            k++;
+            p = end;
+        }
+        if (k == 0) continue;                    /* empty or comment line */
+        if (k < 0) {
+            fclose(f); free(data);
+            fail_msg(err, "wave_table = '%s': cannot read the columns 'frequency amplitude "
+                     "phase' (row %d is not a line of numbers)", path, rows + 1);
+            return -1;
+        }
+        if (cols >= 0 && k != cols) {
+            fclose(f); free(data);
+            fail_msg(err, "wave_table = '%s': cannot read the columns 'frequency amplitude "
+                     "phase' (the number of columns changed from %d to %d at row %d)", path,
+                     cols, k > 3 ? 4 : k, rows + 1);
+            return -1;
+        }
+        cols = k;
+        if (k != 3) { rows++; continue; }
+        if (rows >= cap) {
+            double *d2;
+            cap = cap ? 2 * cap : 64;
+            d2 = realloc(data, 3 * (size_t)cap * sizeof(double));
+            if (!d2) { fclose(f); free(data); fail_msg(err, "out of memory"); return -1; }
+            data = d2;
+        }
+        memcpy(data + 3 * rows, v, sizeof v);
+        rows++;
+    }
+    fclose(f);
+    if (cols != 3 || rows < 1) {
+        free(data);
+        fail_msg(err, "wave_table = '%s': need 3 columns 'frequency amplitude phase' and at "
+                 "least one line, got shape (%d, %d)", path, rows, cols < 0 ? 1 : cols);
+        return -1;
+    }
+    for (i = 0; i < rows; i++)
+        if (!isfinite(data[3 * i]) || !isfinite(data[3 * i + 1]) || !isfinite(data[3 * i + 2])
+            || data[3 * i + 1] < 0) {
+            free(data);
+            fail_msg(err, "wave_table = '%s': values must be finite and amplitudes >= 0", path);
+            return -1;
+        }
+    for (i = 0; i < rows; i++)
+        bad += data[3 * i] < lo * (1 - 1e-9) || data[3 * i] > hi * (1 + 1e-9);
+    if (bad) {
+        size_t used = (size_t)snprintf(err, CAT_ERRLEN, "wave_table = '%s': %d component(s) "
+                                       "outside the database range [%.6g, %.6g] rad/s at this "
+                                       "forward_speed: ", path, bad, lo, hi);
+        int listed = 0;
+        for (i = 0; i < rows && listed < 20; i++)
+            if (data[3 * i] < lo * (1 - 1e-9) || data[3 * i] > hi * (1 + 1e-9)) {
+                used += (size_t)snprintf(err + (used < CAT_ERRLEN ? used : CAT_ERRLEN - 1),
+                                         used < CAT_ERRLEN ? CAT_ERRLEN - used : 1,
+                                         "%sline %d: %.6g rad/s", listed ? ", " : "", i + 1,
+                                         data[3 * i]);
+                listed++;
+            }
+        free(data);
+        return -1;
+    }
+    if (waves_alloc(out, rows) != 0) { free(data); fail_msg(err, "out of memory"); return -1; }
+    for (i = 0; i < rows; i++) {
+        out->frequency[i] = data[3 * i];
+        out->amplitude[i] = data[3 * i + 1];
+        out->phase[i] = data[3 * i + 2];
+        if (data[3 * i + 1] > data[3 * imax + 1]) imax = i;
+    }
+    out->peak_frequency = data[3 * imax];
+    out->dropped_energy_fraction = 0.0;
+    free(data);
+    return 0;
+}
