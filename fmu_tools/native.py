@@ -111,7 +111,7 @@ def native_variables(variables):
 
 #: header: magic, byte-order mark, layout version, n_x, n_draught, n_omega, n_wavenumber
 DB_MAGIC = b"CATMDB\x00\x01"
-DB_LAYOUT_VERSION = 3
+DB_LAYOUT_VERSION = 4
 DB_ATTRIBUTES = ("n_hulls", "mass", "vcg", "pitch_radius_of_gyration", "rho", "g",
                  "design_draught", "length", "max_froude_number", "deck_height",
                  "wetdeck_height", "separation")
@@ -119,6 +119,10 @@ DB_ARRAYS = ("x", "draught", "omega", "wavenumber", "added_mass", "radiation_dam
              "froude_krylov", "froude_krylov_moment", "diffraction_re", "diffraction_im",
              "added_mass_isolated", "radiation_damping_isolated", "diffraction_isolated_re",
              "diffraction_isolated_im", "waterline_beam", "section_area", "section_centroid_z")
+#: layout 4: the memory-radiation fit (fmu_src/memory_radiation.py, computed here at build time)
+#: after the arrays: n_levels and n_states (as float64), then these arrays (docs/native_fmu.md)
+DB_MEMORY_ARRAYS = ("memory_levels", "memory_poles_re", "memory_poles_im", "memory_a_inf",
+                    "memory_rho_re", "memory_rho_im", "memory_m_re", "memory_m_im")
 
 
 # ------------------------------------------------------------------------------ database
@@ -140,7 +144,24 @@ def database_resource_bytes(db) -> bytes:
         if a is None:
             a = getattr(db, name)
         parts.append(np.ascontiguousarray(a, dtype="<f8").tobytes())
+    parts += [np.ascontiguousarray(a, dtype="<f8").tobytes() for a in memory_fit_arrays(db)]
     return b"".join(parts)
+
+
+def memory_fit_arrays(db):
+    """The memory fit of SeaSimulator as data for the native kernel: [n_levels, n_states], the
+    draught levels (n_lv,), the state poles (n_x, n_s) (re, im), a_inf (n_x, n_lv) and the
+    read-out rho, m (n_x, n_lv, n_s) (re, im) of RadiationFit.readout (the last state is the
+    integral of V, pole 0)."""
+    from fmu_src.model import HullModel  # noqa: PLC0415
+    from fmu_src.sea_simulator import radiation_fit  # noqa: PLC0415
+    hull = HullModel(db)
+    fit = radiation_fit(db, hull)
+    rho, m = fit.readout()
+    poles = fit.state_poles
+    levels = np.asarray(hull.levels, float)
+    return [np.array([levels.size, poles.shape[1]], float), levels, poles.real, poles.imag,
+            fit.a_inf, rho.real, rho.imag, m.real, m.imag]
 
 
 def write_database_resource(db, path) -> Path:

@@ -102,7 +102,7 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
         return -1;
     }
     memcpy(u, head + 8, sizeof u);
-    if (u[0] != 0x01020304u || u[1] != 3u) {
+    if (u[0] != 0x01020304u || u[1] != 4u) {
         fclose(f);
         fail_msg(err, "%s: unsupported byte order or layout version %u", path, (unsigned)u[1]);
         return -1;
@@ -119,7 +119,19 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
             + 4 * nx * nd * no * nk + 3 * nx * nd;
     fseek(f, 0, SEEK_END);
     size = ftell(f);
-    expect = DB_HEADER + 8 * count;
+    expect = DB_HEADER + 8 * (count + 2);
+    if (size >= 0 && (size_t)size >= expect) {   /* layout 4: the memory fit's dimensions */
+        double dims[2];
+        fseek(f, (long)(DB_HEADER + 8 * count), SEEK_SET);
+        if (fread(dims, 8, 2, f) == 2 && dims[0] >= 2 && dims[0] <= 100000 && dims[1] >= 1
+            && dims[1] <= 100000 && dims[0] == floor(dims[0]) && dims[1] == floor(dims[1])) {
+            size_t nl = (size_t)dims[0], ns = (size_t)dims[1];
+            count += 2 + nl + 2 * nx * ns + nx * nl + 4 * nx * nl * ns;
+            db->mem_levels = (int)nl;
+            db->mem_states = (int)ns;
+        }
+        expect = DB_HEADER + 8 * count;
+    }
     if (size < 0 || (size_t)size != expect) {
         fclose(f);
         fail_msg(err, "%s: size %ld bytes, expected %lu for the dimensions in its header", path,
@@ -158,7 +170,19 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
     db->diffraction_isolated_im = p; p += nx * nd * no * nk;
     db->waterline_beam = p; p += nx * nd;
     db->section_area = p; p += nx * nd;
-    db->section_centroid_z = p;
+    db->section_centroid_z = p; p += nx * nd;
+    if (db->mem_levels) {                     /* layout 4: the memory fit */
+        size_t nl = (size_t)db->mem_levels, ns = (size_t)db->mem_states;
+        p += 2;
+        db->mem_level = p; p += nl;
+        db->mem_pole_re = p; p += nx * ns;
+        db->mem_pole_im = p; p += nx * ns;
+        db->mem_a_inf = p; p += nx * nl;
+        db->mem_rho_re = p; p += nx * nl * ns;
+        db->mem_rho_im = p; p += nx * nl * ns;
+        db->mem_m_re = p; p += nx * nl * ns;
+        db->mem_m_im = p;
+    }
     return 0;
 }
 

@@ -28,6 +28,11 @@ typedef struct {
     double *added_mass_isolated, *radiation_damping_isolated;            /* hull_interaction */
     double *diffraction_isolated_re, *diffraction_isolated_im;
     double *waterline_beam, *section_area, *section_centroid_z;   /* (x, draught) */
+    /* layout 4: the memory-radiation fit (sea.h; fmu_tools/native.py memory_fit_arrays) */
+    int mem_levels, mem_states;
+    double *mem_level, *mem_pole_re, *mem_pole_im;         /* (lv), (x, states) */
+    double *mem_a_inf;                                     /* (x, lv) */
+    double *mem_rho_re, *mem_rho_im, *mem_m_re, *mem_m_im; /* (x, lv, states) */
     void *block;                               /* one allocation holding every array */
 } CatDatabase;
 

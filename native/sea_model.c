@@ -1,0 +1,716 @@
+/* SeaSimulator in C (fmu_src/sea_simulator.py; sea.h): heave-pitch with memory-effect
+ * (Cummins) radiation in a regular or irregular head sea, RK4 on (xi, xi', memory states).
+ *
+ *   V(x,t) = xi3' - x xi5' + U xi5,  P = a_inf V + mu,  f = -(d/dt - U d/dx) P   (per station)
+ *   x_k' = p_k x_k + V,  r = Re sum rho_k x_k,  mu = Re sum m_k x_k          (memory states)
+ *
+ * The a_inf V' part is on the left-hand side (M + A_inf).  Linear: every coefficient at the
+ * at-rest draught; quasi-non-linear: a_inf, rho, m and the exciting-force rows at the
+ * instantaneous draught d = d_rest + zeta - (xi3 - x xi5) of every station (zeta the summed
+ * elevation), the hydrostatic force from model.c's static lookup.  No loop over sections in
+ * Python terms: per stage one pass over the stations, each a few dot products over the
+ * components.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sea.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static void fail_msg(char *err, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, CAT_ERRLEN, fmt, ap);
+    va_end(ap);
+}
+
+static double ramp_factor(double t, double ramp_periods, double encounter_period) { /* eq. 27 */
+    double tr = ramp_periods * encounter_period;
+    if (tr <= 0.0 || t >= tr) return 1.0;
+    if (t <= 0.0) return 0.0;
+    return 0.5 * (1.0 - cos(M_PI * t / tr));
+}
+
+static double sea_ramp(const CatSea *s, double t) {
+    return s->st.ramp_duration > 0 ? ramp_factor(t, 1.0, s->st.ramp_duration) : 1.0;
+}
+
+/* np.interp(d, levels, arange(n)) -> j, t (SeaSimulator._level_index) */
+static void level_index(const CatSea *s, double d, int *j, double *t) {
+    const double *lv = s->hull.levels;
+    int n = s->nlev, lo = 0, hi = n, i;
+    double u;
+    if (!(d >= lv[0])) u = 0.0;                       /* NaN: the stage is refused later */
+    else if (d >= lv[n - 1]) u = n - 1;
+    else {
+        while (lo < hi) {
+            int mid = (lo + hi) / 2;
+            if (d < lv[mid]) hi = mid; else lo = mid + 1;
+        }
+        i = lo - 1;
+        u = lv[i] == d ? (double)i : 1.0 / (lv[i + 1] - lv[i]) * (d - lv[i]) + i;
+    }
+    *j = (int)u < n - 2 ? (int)u : n - 2;
+    *t = u - *j;
+}
+
+/* axis_weights (irregular_excitation.py): indices and weight on an increasing axis */
+static void axis_weights(const double *axis, int n, double v, int *i0, int *i1, double *w) {
+    int lo = 0, hi = n, i;
+    if (n == 1) { *i0 = *i1 = 0; *w = 0.0; return; }
+    v = v < axis[0] ? axis[0] : (v > axis[n - 1] ? axis[n - 1] : v);
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (v < axis[mid]) hi = mid; else lo = mid + 1;
+    }
+    i = lo - 1;
+    i = i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
+    *i0 = i; *i1 = i + 1;
+    *w = (v - axis[i]) / (axis[i + 1] - axis[i]);
+}
+
+/* ------------------------------------------------------------------ memory read-out tables */
+/* rows (station, level) of (a_inf, rho[ns], m[ns]) (re, im), then the slopes to the next level
+ * (SeaSimulator._radiation_tables) */
+static int radiation_tables(CatSea *s, char *err) {
+    const CatDatabase *db = s->db;
+    int nx = db->n_x, nl = s->nlev, ns = db->mem_states, i, j, c;
+    size_t w;
+    s->ns = ns;
+    s->nr = 1 + 2 * ns;
+    w = 2 * (size_t)s->nr;                          /* (re, im) per entry */
+    s->rad = calloc((size_t)nx * nl * 2 * w, sizeof(double));
+    s->rad_rest = calloc((size_t)nx * w, sizeof(double));
+    s->pole_re = malloc((size_t)nx * ns * sizeof(double));
+    s->pole_im = malloc((size_t)nx * ns * sizeof(double));
+    if (!s->rad || !s->rad_rest || !s->pole_re || !s->pole_im) {
+        fail_msg(err, "out of memory");
+        return -1;
+    }
+    memcpy(s->pole_re, db->mem_pole_re, (size_t)nx * ns * sizeof(double));
+    memcpy(s->pole_im, db->mem_pole_im, (size_t)nx * ns * sizeof(double));
+    for (i = 0; i < nx; i++)
+        for (j = 0; j < nl; j++) {
+            double *r = s->rad + ((size_t)i * nl + j) * 2 * w;
+            size_t q = ((size_t)i * nl + j) * ns;
+            r[0] = db->mem_a_inf[i * nl + j];
+            r[1] = 0.0;
+            for (c = 0; c < ns; c++) {
+                r[2 + 2 * c] = db->mem_rho_re[q + c];
+                r[3 + 2 * c] = db->mem_rho_im[q + c];
+                r[2 + 2 * ns + 2 * c] = db->mem_m_re[q + c];
+                r[3 + 2 * ns + 2 * c] = db->mem_m_im[q + c];
+            }
+        }
+    for (i = 0; i < nx; i++)
+        for (j = 0; j < nl - 1; j++) {
+            double *r = s->rad + ((size_t)i * nl + j) * 2 * w, *r1 = r + 2 * w;
+            size_t c2;
+            for (c2 = 0; c2 < w; c2++) r[w + c2] = r1[c2] - r[c2];
+        }
+    for (i = 0; i < nx; i++) {                      /* _rad_rest: at the at-rest draught */
+        int jj;
+        double t;
+        const double *r;
+        size_t c2;
+        level_index(s, s->hull.d_rest[i], &jj, &t);
+        r = s->rad + ((size_t)i * nl + jj) * 2 * w;
+        for (c2 = 0; c2 < w; c2++) s->rad_rest[i * w + c2] = r[c2] + t * r[w + c2];
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ per forward speed */
+static void free_speed(CatSea *s) {
+    free(s->k); free(s->wave); free(s->Y_rest);
+    s->k = s->we = s->amp2 = s->uq = s->Ec = s->Es = s->wave = s->Y_rest = NULL;
+    if (s->have_stat) { cat_tables_free(&s->stat); s->have_stat = 0; }
+}
+
+/* SeaSimulator._prepare_speed: encounter frequencies, excitation tables (excitation_tables),
+ * the static lookup tables and the time step */
+static int prepare_speed(CatSea *s, char *err) {
+    const CatDatabase *db = s->db;
+    const CatWaves *sea = &s->sea;
+    double U = s->st.forward_speed, g = db->g, lo, hi, wmax, flo, fhi;
+    int n = sea->n, nx = db->n_x, nd = db->n_d, no = db->n_omega, nk = db->n_k;
+    int nl = s->nlev, pz = s->hull.prepended_zero, complete = s->p.froude_krylov_form == CAT_FK_COMPLETE;
+    int i, j, c, bad = 0, first = -1, L;
+    double *rows;
+    free_speed(s);
+    cat_wave_frequency_range(db, U, &lo, &hi);
+    for (j = 0; j < n; j++)
+        if (sea->frequency[j] < lo * (1 - 1e-9) || sea->frequency[j] > hi * (1 + 1e-9)) {
+            if (first < 0) first = j;
+            bad++;
+        }
+    if (bad) {
+        double wmx = sea->frequency[0];
+        for (j = 1; j < n; j++) if (sea->frequency[j] > wmx) wmx = sea->frequency[j];
+        fail_msg(err, "forward_speed = %.6g m/s: %d wave component(s) lie outside the database "
+                 "range [%.6g, %.6g] rad/s (e.g. %.6g rad/s); the allowed forward_speed range "
+                 "is [0, %.6g] m/s", U, bad, lo, hi, sea->frequency[first],
+                 cat_forward_speed_max(db, wmx));
+        return -1;
+    }
+    L = s->L = (complete ? 6 : 4) * n;
+    s->k = malloc((size_t)n * (6 + 2 * nx) * sizeof(double));
+    s->wave = calloc((size_t)nx * nl * 2 * L, sizeof(double));
+    s->Y_rest = calloc(4 * (size_t)L, sizeof(double));
+    if (!s->k || !s->wave || !s->Y_rest) { fail_msg(err, "out of memory"); return -1; }
+    s->we = s->k + n;
+    s->amp2 = s->we + n;                    /* 2 n */
+    s->uq = s->amp2 + 2 * n;                /* 2 n */
+    s->Ec = s->uq + 2 * n;                  /* (n_x, n) */
+    s->Es = s->Ec + (size_t)nx * n;
+    for (j = 0; j < n; j++) {
+        double f = sea->frequency[j];
+        s->k[j] = f * f / g;                                   /* eq. (2) */
+        s->we[j] = f + f * f / g * U;
+        s->amp2[j] = s->amp2[n + j] = sea->amplitude[j];
+    }
+    for (j = 0; j < n; j++) {
+        s->uq[j] = -U / s->we[j] * s->amp2[j];
+        s->uq[n + j] = U / s->we[j] * s->amp2[n + j];
+    }
+    for (i = 0; i < nx; i++)
+        for (j = 0; j < n; j++) {
+            double kx = s->hull.x[i] * s->k[j];
+            s->Ec[(size_t)i * n + j] = cos(kx);
+            s->Es[(size_t)i * n + j] = -sin(kx);
+        }
+    /* excitation_tables: rows (station, level) of Re, Im of f_FK e^{-ikx}, h = f_D e^{-ikx} and
+     * (complete) i k m_FK e^{-ikx}; the d = 0 level zero (HullModel._pad) */
+    rows = s->wave;
+    for (j = 0; j < n; j++) {
+        int j0, j1, i0, i1;
+        double tk, tw;
+        axis_weights(db->wavenumber, nk, s->k[j], &j0, &j1, &tk);
+        axis_weights(db->omega, no, s->we[j], &i0, &i1, &tw);
+        for (i = 0; i < nx; i++) {
+            double ph_c = s->Ec[(size_t)i * n + j], ph_s = s->Es[(size_t)i * n + j];
+            for (c = 0; c < nd; c++) {
+                int lv = c + pz;
+                double *r = rows + ((size_t)i * nl + lv) * 2 * L;
+                size_t q = (size_t)i * nd + c;
+                double fk = db->froude_krylov[q * nk + j0] * (1 - tk)
+                            + db->froude_krylov[q * nk + j1] * tk;
+                const double *Dr = db->diffraction_re, *Di = db->diffraction_im;
+                size_t a00 = (q * no + i0) * nk + j0, a01 = (q * no + i0) * nk + j1;
+                size_t a10 = (q * no + i1) * nk + j0, a11 = (q * no + i1) * nk + j1;
+                double fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01])
+                            + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
+                double fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01])
+                            + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
+                if (lv == 0) fk = fr = fi = 0.0;
+                r[j] = fk * ph_c;                          /* f_FK e^{-ikx} */
+                r[n + j] = fk * ph_s;
+                r[2 * n + j] = fr * ph_c - fi * ph_s;      /* h = f_D e^{-ikx} */
+                r[3 * n + j] = fr * ph_s + fi * ph_c;
+                if (complete) {                            /* i k m_FK e^{-ikx} */
+                    double fkm = db->froude_krylov_moment[q * nk + j0] * (1 - tk)
+                                 + db->froude_krylov_moment[q * nk + j1] * tk;
+                    double km = s->k[j] * (lv == 0 ? 0.0 : fkm);
+                    r[4 * n + j] = -(km * ph_s);
+                    r[5 * n + j] = km * ph_c;
+                }
+            }
+        }
+    }
+    for (i = 0; i < nx; i++)                            /* slopes to the next level */
+        for (c = 0; c < nl - 1; c++) {
+            double *r = rows + ((size_t)i * nl + c) * 2 * L, *r1 = r + 2 * L;
+            for (j = 0; j < L; j++) r[L + j] = r1[j] - r[j];
+        }
+    for (i = 0; i < nx; i++) {                          /* Y_rest = wb @ rows(d_rest) */
+        int jj;
+        double t;
+        const double *r;
+        level_index(s, s->hull.d_rest[i], &jj, &t);
+        r = rows + ((size_t)i * nl + jj) * 2 * L;
+        for (c = 0; c < 4; c++) {
+            double wv = s->wb[c * nx + i];
+            if (wv == 0.0) continue;
+            for (j = 0; j < L; j++) s->Y_rest[(size_t)c * L + j] += wv * (r[j] + t * r[L + j]);
+        }
+    }
+    {   /* the peak: the component nearest the spectral peak frequency */
+        int ipk = 0;
+        for (j = 1; j < n; j++)
+            if (fabs(sea->frequency[j] - sea->peak_frequency)
+                < fabs(sea->frequency[ipk] - sea->peak_frequency)) ipk = j;
+        s->peak_we = n ? s->we[ipk] : 1.0;
+        s->k_peak = pow(sea->peak_frequency, 2.0) / g;
+    }
+    cat_wave_frequency_range(db, U, &flo, &fhi);
+    if (cat_tables_alloc(&s->stat, &s->hull) != 0) { fail_msg(err, "out of memory"); return -1; }
+    s->have_stat = 1;
+    if (cat_prepare(&s->hull, 0.5 * (flo + fhi), U, &s->stat, err) != 0) return -1;
+    s->h3_rest = s->stat.y_rest[Y_H3];
+    s->h5_rest = s->stat.y_rest[Y_H5];
+    wmax = 0.0;
+    for (j = 0; j < n; j++) if (s->we[j] > wmax) wmax = s->we[j];
+    {
+        double pm = 0.0;
+        for (i = 0; i < nx * s->ns; i++) {
+            double a = hypot(s->pole_re[i], s->pole_im[i]);
+            if (a > pm) pm = a;
+        }
+        if (pm / 2.0 > wmax) wmax = pm / 2.0;
+    }
+    s->hmax = s->p.max_step_fraction * 2.0 * M_PI / wmax;
+    return 0;
+}
+
+static void set_phase_reference(CatSea *s, double t_ref, const double *theta_ref) {
+    int j, n = s->sea.n;
+    s->st.t_ref = t_ref;
+    if (theta_ref != s->theta_ref) memcpy(s->theta_ref, theta_ref, (size_t)n * sizeof(double));
+    for (j = 0; j < n; j++) {
+        s->phase0[j] = s->theta_ref[j];
+        s->phase0[n + j] = s->theta_ref[j] - 0.5 * M_PI;
+    }
+}
+
+static void theta_now(const CatSea *s, double t, double *out) {      /* _theta */
+    int j;
+    for (j = 0; j < s->sea.n; j++) out[j] = s->we[j] * (t - s->st.t_ref) + s->theta_ref[j];
+}
+
+/* ------------------------------------------------------------------ life cycle */
+void cat_sea_free(CatSea *s) {
+    free_speed(s);
+    if (s->have_hull) cat_hull_free(&s->hull);
+    cat_waves_free(&s->sea);
+    free(s->rad); free(s->rad_rest); free(s->pole_re); free(s->pole_im); free(s->wb);
+    free(s->theta_ref); free(s->phase0); free(s->work); free(s->snapshot);
+    memset(s, 0, sizeof *s);
+}
+
+int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *err) {
+    int nx = db->n_x, n, i, nX;
+    double lo, hi;
+    memset(s, 0, sizeof *s);
+    s->db = db;
+    s->p = *p;
+    snprintf(s->wave_table, sizeof s->wave_table, "%s", p->wave_table ? p->wave_table : "");
+    s->p.wave_table = s->wave_table;
+    if (!db->mem_levels) { fail_msg(err, "the database resource has no memory fit"); return -1; }
+    if (cat_hull_init(&s->hull, db, p->sinkage, p->trim, err) != 0) return -1;
+    s->have_hull = 1;
+    s->hull.froude_krylov_form = p->froude_krylov_form;
+    s->nlev = s->hull.n_lv;
+    if (db->mem_levels != s->nlev) {
+        fail_msg(err, "the memory fit has %d draught levels, the hull %d", db->mem_levels,
+                 s->nlev);
+        goto fail;
+    }
+    s->wb = calloc(5 * (size_t)nx, sizeof(double));            /* station_weight_rows */
+    if (!s->wb) { fail_msg(err, "out of memory"); goto fail; }
+    s->wxx = s->wb + 4 * nx;
+    for (i = 0; i < nx; i++) {
+        double w = s->hull.w[i], x = s->hull.x[i];
+        s->wb[i] = w;
+        s->wb[nx + i] = w * x;
+        s->wxx[i] = w * x * x;
+    }
+    s->wb[2 * nx] = -1.0; s->wb[3 * nx - 1] = 1.0;
+    s->wb[3 * nx] = -1.0 * s->hull.x[0]; s->wb[4 * nx - 1] = 1.0 * s->hull.x[nx - 1];
+    if (radiation_tables(s, err) != 0) goto fail;
+    s->st.forward_speed = p->forward_speed;
+    s->st.wave_amplitude = p->wave_amplitude;
+    s->st.wave_frequency = p->wave_frequency;
+    cat_wave_frequency_range(db, p->forward_speed, &lo, &hi);             /* _make_sea */
+    if (p->sea_state == CAT_SEA_REGULAR) {
+        if (cat_regular_component(p->wave_amplitude, p->wave_frequency, &s->sea) != 0) {
+            fail_msg(err, "out of memory"); goto fail;
+        }
+        if (cat_check_frequency_and_speed(&s->hull, p->wave_frequency, p->forward_speed, err))
+            goto fail;
+    } else if (p->sea_state == CAT_SEA_TABLE) {
+        if (cat_table_components(s->wave_table, lo, hi, &s->sea, err) != 0) goto fail;
+    } else {
+        double gam = p->sea_state == CAT_SEA_JONSWAP ? p->peak_enhancement : 1.0;
+        if (cat_spectrum_components(p->significant_wave_height, p->peak_period, gam,
+                                    p->wave_components, p->wave_seed, lo, hi, &s->sea, err))
+            goto fail;
+    }
+    n = s->sea.n;
+    nX = nx * s->ns;
+    s->theta_ref = malloc((size_t)(n + 2 * nX) * sizeof(double));
+    s->phase0 = malloc((size_t)2 * n * sizeof(double));
+    /* work: cs, cq (2n each), row (6n), ainf (nx), rho, mm (nx * 2 ns each), V (nx),
+     * 4 K's (2 nX each), S (2 nX), theta (n) */
+    s->work = malloc(((size_t)4 * n + 6 * n + nx + 4 * (size_t)nx * s->ns + nx
+                      + 10 * (size_t)nX + n) * sizeof(double));
+    if (!s->theta_ref || !s->phase0 || !s->work) { fail_msg(err, "out of memory"); goto fail; }
+    s->Xre = s->theta_ref + n;
+    s->Xim = s->Xre + nX;
+    s->cs = s->work;
+    s->cq = s->cs + 2 * n;
+    s->row = s->cq + 2 * n;
+    s->ainf = s->row + 6 * n;
+    s->rho = s->ainf + nx;
+    s->mm = s->rho + 2 * (size_t)nx * s->ns;
+    s->Vs = s->mm + 2 * (size_t)nx * s->ns;
+    for (i = 0; i < 4; i++) {
+        s->Kre[i] = s->Vs + nx + 2 * (size_t)i * nX;
+        s->Kim[i] = s->Kre[i] + nX;
+    }
+    s->Sre = s->Kre[3] + 2 * (size_t)nX;
+    s->Sim = s->Sre + nX;
+    if (prepare_speed(s, err) != 0) goto fail;
+    s->st.ramp_duration = p->ramp_periods * (2.0 * M_PI / s->peak_we);
+    s->st.time = 0.0;
+    set_phase_reference(s, 0.0, s->sea.phase);
+    s->st.n_components = n;
+    s->st.n_memory = nX;
+    memset(s->Xre, 0, 2 * (size_t)nX * sizeof(double));
+    s->snapshot = malloc(cat_sea_state_size(s));
+    if (!s->snapshot) { fail_msg(err, "out of memory"); goto fail; }
+    return 0;
+fail:
+    cat_sea_free(s);
+    return -1;
+}
+
+/* ------------------------------------------------------------------ parameters */
+int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
+    double uhi, old = s->st.forward_speed;
+    char r[40];
+    if (!isfinite(U)) {
+        cat_repr(U, r, sizeof r);
+        fail_msg(err, "forward_speed = %s is not finite; forward_speed must be a finite number "
+                 "in m/s", r);
+        return -1;
+    }
+    if (U == s->st.forward_speed) return 0;
+    uhi = cat_forward_speed_max(s->db, 0.0);
+    if (!(0.0 <= U && U <= uhi * (1 + 1e-9))) {
+        fail_msg(err, "forward_speed = %.6g m/s is outside the allowed range [0, %.6g] m/s", U,
+                 uhi);
+        return -1;
+    }
+    theta_now(s, s->st.time, s->theta_ref);        /* phases continuous */
+    set_phase_reference(s, s->st.time, s->theta_ref);
+    s->st.forward_speed = U;
+    if (prepare_speed(s, err) != 0) {
+        char e2[CAT_ERRLEN];
+        s->st.forward_speed = old;
+        prepare_speed(s, e2);
+        return -1;
+    }
+    return 0;
+}
+
+int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
+    int n = s->sea.n, j;
+    if (s->p.sea_state != CAT_SEA_REGULAR) return 0;
+    s->st.wave_amplitude = amplitude;
+    for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
+    for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
+    for (j = 0; j < n; j++) {
+        s->uq[j] = -s->st.forward_speed / s->we[j] * s->amp2[j];
+        s->uq[n + j] = s->st.forward_speed / s->we[j] * s->amp2[n + j];
+    }
+    if (frequency != s->st.wave_frequency) {
+        if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.forward_speed, err))
+            return -1;
+        theta_now(s, s->st.time, s->theta_ref);
+        set_phase_reference(s, s->st.time, s->theta_ref);
+        s->st.wave_frequency = frequency;
+        for (j = 0; j < n; j++) s->sea.frequency[j] = frequency;
+        s->sea.peak_frequency = frequency;
+        if (prepare_speed(s, err) != 0) return -1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ dynamics */
+/* _time_vectors: cs = R (a cos theta, a sin theta), cq = R (U/omega_e)(-a sin, a cos) */
+static double time_vectors(CatSea *s, double t) {
+    int n = s->sea.n, j;
+    double R = sea_ramp(s, t), dt = t - s->st.t_ref;
+    for (j = 0; j < n; j++) {
+        double c0 = cos(s->we[j] * dt + s->phase0[j]);
+        double c1 = cos(s->we[j] * dt + s->phase0[n + j]);
+        if (R != 1.0) {
+            s->cs[j] = c0 * (s->amp2[j] * R); s->cs[n + j] = c1 * (s->amp2[n + j] * R);
+            s->cq[j] = c1 * (s->uq[j] * R); s->cq[n + j] = c0 * (s->uq[n + j] * R);
+        } else {
+            s->cs[j] = c0 * s->amp2[j]; s->cs[n + j] = c1 * s->amp2[n + j];
+            s->cq[j] = c1 * s->uq[j]; s->cq[n + j] = c0 * s->uq[n + j];
+        }
+    }
+    return R;
+}
+
+static double dot(const double *a, const double *b, int n) {
+    double r = 0.0;
+    int i;
+    for (i = 0; i < n; i++) r += a[i] * b[i];
+    return r;
+}
+
+typedef struct {
+    double a3, a5, f3k, f3d, f5k, f5d, h3, h5, rad3, rad5, A0, A1, A2, ncl, ncs, R;
+} Detail;
+
+/* _rhs: accelerations and memory-state derivatives at time t (Kre, Kim) */
+static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
+               const double *Xre, const double *Xim, double *Kre, double *Kim, Detail *o,
+               char *err) {
+    const double *x = s->hull.x, *wb = s->wb;
+    int nx = s->hull.n_x, n = s->sea.n, n2 = 2 * n, L = s->L, ns = s->ns, i, c;
+    int nr2 = 2 * s->nr;
+    double U = s->st.forward_speed, f3k, f3d, f5k, f5d, h3, h5, ncl = 0.0, ncs = 0.0;
+    double A0 = 0, A1 = 0, A2 = 0, wr = 0, wxr = 0, wP = 0, eP = 0, exP = 0;
+    double rad3, rad5, r3, r5, m11, m12, m22, det;
+    double R = time_vectors(s, t);
+    const double *cs = s->cs, *cq = s->cq;
+    if (s->p.mode == CAT_LINEAR) {
+        const double *Y = s->Y_rest;
+        f3k = dot(Y, cs, n2);
+        f3d = dot(Y + n2, cs, n2) + dot(Y + 2 * (size_t)L + n2, cq, n2);
+        f5k = -dot(Y + L, cs, n2);
+        if (L > 2 * n2) f5k += dot(Y + 2 * n2, cs, n2);
+        f5d = -dot(Y + L + n2, cs, n2) + dot(Y + n2, cq, n2) - dot(Y + 3 * (size_t)L + n2, cq, n2);
+        h3 = -s->hull.C[0] * y3 - s->hull.C[1] * y5;
+        h5 = -s->hull.C[2] * y3 - s->hull.C[3] * y5;
+    } else {
+        double yl[NY];
+        double sfk = 0, sfk_x = 0, sd = 0, sd_x = 0, sq = 0, sq_e = 0, sq_ex = 0, sm = 0;
+        int nl = s->nlev;
+        double top = s->hull.levels[nl - 1];
+        for (i = 0; i < nx; i++) {
+            const double *Ec = s->Ec + (size_t)i * n, *Es = s->Es + (size_t)i * n, *G, *G1;
+            double zeta = dot(Ec, cs, n) + dot(Es, cs + n, n), d, tt, pfk, pd, pq, w = wb[i];
+            int j;
+            d = s->hull.d_rest[i] + zeta - (y3 - x[i] * y5);
+            ncl += (d < 0.0) || (d > top);
+            level_index(s, d, &j, &tt);
+            G = s->wave + ((size_t)i * nl + j) * 2 * L;
+            G1 = G + L;
+            for (c = 0; c < L; c++) s->row[c] = G[c] + tt * G1[c];
+            pfk = dot(s->row, cs, n2);
+            pd = dot(s->row + n2, cs, n2);
+            pq = dot(s->row + n2, cq, n2);
+            sfk += w * pfk; sfk_x += w * x[i] * pfk;
+            sd += w * pd; sd_x += w * x[i] * pd;
+            sq += w * pq;
+            if (i == 0 || i == nx - 1) {
+                double e = i == 0 ? -1.0 : 1.0;
+                sq_e += e * pq; sq_ex += e * x[i] * pq;
+            }
+            if (L > 2 * n2) sm += w * dot(s->row + 2 * n2, cs, n2);
+            {   /* memory read-out at the instantaneous draught */
+                const double *r = s->rad + ((size_t)i * nl + j) * 2 * nr2;
+                double *dst = s->rho + (size_t)i * 2 * ns, *dm = s->mm + (size_t)i * 2 * ns;
+                s->ainf[i] = r[0] + tt * r[nr2];
+                for (c = 0; c < 2 * ns; c++) {
+                    dst[c] = r[2 + c] + tt * r[nr2 + 2 + c];
+                    dm[c] = r[2 + 2 * ns + c] + tt * r[nr2 + 2 + 2 * ns + c];
+                }
+            }
+        }
+        f3k = sfk;
+        f3d = sd + sq_e;
+        f5k = -sfk_x + sm;
+        f5d = -sd_x + sq - sq_ex;
+        cat_lookup(&s->hull, &s->stat, y3, y5, 0.0, 0.0, yl);
+        ncs = floor(yl[Y_NCLAMP_STATIC] + 0.5);
+        h3 = yl[Y_H3] - s->h3_rest + yl[Y_HQ3] * y5 * y5;
+        h5 = yl[Y_H5] - s->h5_rest + (yl[Y_HL] + yl[Y_HQ5] * y5) * y5;
+    }
+    for (i = 0; i < nx; i++) {     /* memory: X' = p X + V, mu = Re sum m X, r = Re sum rho X */
+        const double *pr = s->pole_re + (size_t)i * ns, *pi = s->pole_im + (size_t)i * ns;
+        const double *xr = Xre + (size_t)i * ns, *xi = Xim + (size_t)i * ns;
+        const double *rho, *mm;
+        double ainf, V = v3 - x[i] * v5 + U * y5, mu = 0.0, r = 0.0, P, w = wb[i];
+        if (s->p.mode == CAT_LINEAR) {
+            const double *q = s->rad_rest + (size_t)i * nr2;
+            ainf = q[0]; rho = q + 2; mm = q + 2 + 2 * ns;
+        } else {
+            ainf = s->ainf[i]; rho = s->rho + (size_t)i * 2 * ns; mm = s->mm + (size_t)i * 2 * ns;
+        }
+        for (c = 0; c < ns; c++) {
+            Kre[i * ns + c] = pr[c] * xr[c] - pi[c] * xi[c] + V;
+            Kim[i * ns + c] = pr[c] * xi[c] + pi[c] * xr[c];
+            mu += mm[2 * c] * xr[c] - mm[2 * c + 1] * xi[c];
+            r += rho[2 * c] * xr[c] - rho[2 * c + 1] * xi[c];
+        }
+        P = ainf * V + mu;
+        A0 += w * ainf; A1 += w * x[i] * ainf; A2 += s->wxx[i] * ainf;
+        wr += w * r; wxr += w * x[i] * r;
+        wP += w * P;
+        if (i == 0) { eP -= P; exP -= x[i] * P; }
+        if (i == nx - 1) { eP += P; exP += x[i] * P; }
+    }
+    rad3 = -U * A0 * v5 - wr + U * eP;             /* radiation force without -A_inf xi'' */
+    rad5 = U * A1 * v5 + wxr - U * exP + U * wP;
+    r3 = f3k + f3d + h3 + s->st.ext3 + rad3;
+    r5 = f5k + f5d + h5 + s->st.ext5 + rad5;
+    m11 = s->hull.mass + A0;
+    m12 = -A1;
+    m22 = s->hull.inertia + A2;
+    det = m11 * m22 - m12 * m12;
+    if (!(det > 0.0)) {
+        fail_msg(err, "singular inertia matrix at t = %.6g s (det = %.6g)", t, det);
+        return -1;
+    }
+    o->a3 = (m22 * r3 - m12 * r5) / det;
+    o->a5 = (m11 * r5 - m12 * r3) / det;
+    o->f3k = f3k; o->f3d = f3d; o->f5k = f5k; o->f5d = f5d; o->h3 = h3; o->h5 = h5;
+    o->rad3 = rad3; o->rad5 = rad5; o->A0 = A0; o->A1 = A1; o->A2 = A2;
+    o->ncl = ncl; o->ncs = ncs; o->R = R;
+    return 0;
+}
+
+int cat_sea_step(CatSea *s, double dt, char *err) {
+    int n, i, k, nX = s->st.n_memory;
+    double h, t0 = s->st.time, y3 = s->st.y[0], y5 = s->st.y[1], v3 = s->st.y[2];
+    double v5 = s->st.y[3];
+    double *Xr = s->Xre, *Xi = s->Xim, *Sr = s->Sre, *Si = s->Sim;
+    Detail o1, o2, o3, o4;
+    char r[40];
+    if (!(isfinite(dt) && dt > 0)) {
+        cat_repr(dt, r, sizeof r);
+        fail_msg(err, "dt = %s s must be positive; allowed range (0, inf) s", r);
+        return -1;
+    }
+    n = (int)ceil(dt / s->hmax - 1e-9);
+    if (n < 1) n = 1;
+    h = dt / n;
+    for (i = 0; i < n; i++) {
+        double t = t0 + i * h, hh = 0.5 * h, h6;
+        double p3, p5, q3, q5, r3, r5, s3, s5, u3, u5, w3, w5;
+        if (rhs(s, t, y3, y5, v3, v5, Xr, Xi, s->Kre[0], s->Kim[0], &o1, err)) return -1;
+        p3 = y3 + hh * v3; p5 = y5 + hh * v5; q3 = v3 + hh * o1.a3; q5 = v5 + hh * o1.a5;
+        for (k = 0; k < nX; k++) { Sr[k] = Xr[k] + hh * s->Kre[0][k]; Si[k] = Xi[k] + hh * s->Kim[0][k]; }
+        if (rhs(s, t + hh, p3, p5, q3, q5, Sr, Si, s->Kre[1], s->Kim[1], &o2, err)) return -1;
+        r3 = y3 + hh * q3; r5 = y5 + hh * q5; s3 = v3 + hh * o2.a3; s5 = v5 + hh * o2.a5;
+        for (k = 0; k < nX; k++) { Sr[k] = Xr[k] + hh * s->Kre[1][k]; Si[k] = Xi[k] + hh * s->Kim[1][k]; }
+        if (rhs(s, t + hh, r3, r5, s3, s5, Sr, Si, s->Kre[2], s->Kim[2], &o3, err)) return -1;
+        u3 = y3 + h * s3; u5 = y5 + h * s5; w3 = v3 + h * o3.a3; w5 = v5 + h * o3.a5;
+        for (k = 0; k < nX; k++) { Sr[k] = Xr[k] + h * s->Kre[2][k]; Si[k] = Xi[k] + h * s->Kim[2][k]; }
+        if (rhs(s, t + h, u3, u5, w3, w5, Sr, Si, s->Kre[3], s->Kim[3], &o4, err)) return -1;
+        h6 = h / 6.0;
+        y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3);
+        y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5);
+        v3 += h6 * (o1.a3 + 2.0 * (o2.a3 + o3.a3) + o4.a3);
+        v5 += h6 * (o1.a5 + 2.0 * (o2.a5 + o3.a5) + o4.a5);
+        for (k = 0; k < nX; k++) {
+            Xr[k] = Xr[k] + h6 * (s->Kre[0][k] + 2.0 * (s->Kre[1][k] + s->Kre[2][k]) + s->Kre[3][k]);
+            Xi[k] = Xi[k] + h6 * (s->Kim[0][k] + 2.0 * (s->Kim[1][k] + s->Kim[2][k]) + s->Kim[3][k]);
+        }
+    }
+    {
+        int ok = isfinite(y3) && isfinite(y5) && isfinite(v3) && isfinite(v5);
+        for (k = 0; k < nX && ok; k++) ok = isfinite(Xr[k]) && isfinite(Xi[k]);
+        if (!ok) {
+            fail_msg(err, "non-finite state after the step to t = %.6g s", t0 + dt);
+            return -1;
+        }
+    }
+    s->st.y[0] = y3; s->st.y[1] = y5; s->st.y[2] = v3; s->st.y[3] = v5;
+    s->st.time = t0 + dt;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ outputs */
+static double elevation(CatSea *s, double xp) {       /* wave_elevation (cs of time_vectors) */
+    int n = s->sea.n, j;
+    double z = 0.0;
+    for (j = 0; j < n; j++) {
+        double kx = xp * s->k[j];
+        z += cos(kx) * s->cs[j] + -sin(kx) * s->cs[n + j];
+    }
+    return z;
+}
+
+void cat_sea_outputs(CatSea *s, double o[N_OUTPUTS]) {
+    double y3 = s->st.y[0], y5 = s->st.y[1], v3 = s->st.y[2], v5 = s->st.y[3], a3, a5;
+    double xb = s->hull.x_bow, xp = s->p.point_x, z0, zb, zp;
+    char err[CAT_ERRLEN];
+    Detail d;
+    memset(&d, 0, sizeof d);
+    if (rhs(s, s->st.time, y3, y5, v3, v5, s->Xre, s->Xim, s->Kre[0], s->Kim[0], &d, err))
+        d.a3 = d.a5 = NAN;                             /* non-finite outputs: refused */
+    a3 = d.a3; a5 = d.a5;
+    time_vectors(s, s->st.time);
+    z0 = elevation(s, 0.0); zb = elevation(s, xb); zp = elevation(s, xp);
+    o[O_TIME] = s->st.time;
+    o[O_HEAVE] = y3; o[O_PITCH] = y5; o[O_HEAVE_VELOCITY] = v3; o[O_PITCH_VELOCITY] = v5;
+    o[O_HEAVE_ACCELERATION] = a3; o[O_PITCH_ACCELERATION] = a5;
+    o[O_WAVE_ELEVATION_CG] = z0;
+    o[O_BOW_VERTICAL_DISPLACEMENT] = y3 - xb * y5;
+    o[O_BOW_VERTICAL_VELOCITY] = v3 - xb * v5;
+    o[O_BOW_VERTICAL_ACCELERATION] = a3 - xb * a5;
+    o[O_BOW_RELATIVE_MOTION] = zb - (y3 - xb * y5);
+    o[O_POINT_VERTICAL_DISPLACEMENT] = y3 - xp * y5;
+    o[O_POINT_VERTICAL_VELOCITY] = v3 - xp * v5;
+    o[O_POINT_VERTICAL_ACCELERATION] = a3 - xp * a5;
+    o[O_POINT_RELATIVE_MOTION] = zp - (y3 - xp * y5);
+    o[O_POINT_WAVE_ELEVATION] = zp;
+    o[O_ENCOUNTER_FREQUENCY] = s->peak_we;
+    o[O_WAVENUMBER] = s->k_peak;
+    o[O_RAMP] = d.R;
+    o[O_HEAVE_FORCE_FROUDE_KRYLOV] = d.f3k;
+    o[O_HEAVE_FORCE_DIFFRACTION] = d.f3d;
+    o[O_HEAVE_FORCE_RADIATION] = d.rad3 - d.A0 * a3 + d.A1 * a5;
+    o[O_HEAVE_FORCE_HYDROSTATIC] = d.h3;
+    o[O_HEAVE_FORCE_EXTERNAL] = s->st.ext3;
+    o[O_PITCH_MOMENT_FROUDE_KRYLOV] = d.f5k;
+    o[O_PITCH_MOMENT_DIFFRACTION] = d.f5d;
+    o[O_PITCH_MOMENT_RADIATION] = d.rad5 + d.A1 * a3 - d.A2 * a5;
+    o[O_PITCH_MOMENT_HYDROSTATIC] = d.h5;
+    o[O_PITCH_MOMENT_EXTERNAL] = s->st.ext5;
+    o[O_HEAVE_FORCE_VISCOUS] = 0.0;                    /* not in the memory model */
+    o[O_PITCH_MOMENT_VISCOUS] = 0.0;
+    o[O_CLAMPED_SECTIONS] = d.ncl;
+    o[O_CLAMPED_SECTIONS_STATIC] = d.ncs;
+    o[O_DROPPED_WAVE_ENERGY_FRACTION] = s->sea.dropped_energy_fraction;
+}
+
+/* ------------------------------------------------------------------ state */
+size_t cat_sea_state_size(const CatSea *s) {
+    return sizeof(CatSeaState) + (size_t)(s->sea.n + 2 * s->st.n_memory) * sizeof(double);
+}
+
+void cat_sea_get_state(const CatSea *s, void *buffer) {
+    unsigned char *b = buffer;
+    memcpy(b, &s->st, sizeof s->st);
+    memcpy(b + sizeof s->st, s->theta_ref,
+           (size_t)(s->sea.n + 2 * s->st.n_memory) * sizeof(double));
+}
+
+int cat_sea_set_state(CatSea *s, const void *buffer, size_t size, char *err) {
+    CatSeaState st;
+    const unsigned char *b = buffer;
+    if (size < sizeof st) { fail_msg(err, "not a SeaSimulator state"); return -1; }
+    memcpy(&st, b, sizeof st);
+    if (st.n_components != s->sea.n || st.n_memory != s->st.n_memory
+        || size != cat_sea_state_size(s)) {
+        fail_msg(err, "state does not match the sea/memory dimensions");
+        return -1;
+    }
+    if (s->p.sea_state == CAT_SEA_REGULAR
+        && (st.wave_amplitude != s->st.wave_amplitude
+            || st.wave_frequency != s->st.wave_frequency)) {
+        if (cat_sea_set_wave(s, st.wave_amplitude, st.wave_frequency, err) != 0) return -1;
+    }
+    if (st.forward_speed != s->st.forward_speed) {
+        s->st.forward_speed = st.forward_speed;
+        if (prepare_speed(s, err) != 0) return -1;
+    }
+    memcpy(s->theta_ref, b + sizeof st, (size_t)(s->sea.n + 2 * st.n_memory) * sizeof(double));
+    s->st = st;
+    set_phase_reference(s, st.t_ref, s->theta_ref);
+    return 0;
+}
