@@ -31,14 +31,15 @@ ROOT = Path(__file__).resolve().parents[1]
 NATIVE_DIR = ROOT / "native"
 MODEL_IDENTIFIER = "CatamaranMotionsNative"
 DATABASE_RESOURCE = "catamaran_database.bin"
-SOURCES = ("fmi2/fmi2Functions.c", "catamaran_fmu.c", "model.c", "validity.c", "viscous.c")
-HEADERS = ("model.h", "validity.h", "viscous.h", "fmi2/fmu_model.h")
+SOURCES = ("fmi2/fmi2Functions.c", "catamaran_fmu.c", "model.c", "validity.c", "viscous.c",
+           "sea_model.c", "sea_state.c", "pcg64.c")
+HEADERS = ("model.h", "validity.h", "viscous.h", "sea.h", "pcg64.h", "fmi2/fmu_model.h")
 MINGW_CC = "x86_64-w64-mingw32-gcc"
 FMI_HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
 SOURCES_BUILD_NOTE = """Rebuild the binary of this FMU from these sources (C99, libc/libm only):
 
   cc -std=c99 -O2 -shared -fPIC -I. -Ifmi2 fmi2/fmi2Functions.c catamaran_fmu.c model.c \\
-     validity.c viscous.c -o CatamaranMotionsNative.so -lm
+     validity.c viscous.c sea_model.c sea_state.c pcg64.c -o CatamaranMotionsNative.so -lm
 
 variables.h is generated from the FMU's variable table; docs/native_fmu.md of the
 catamaran-motions project describes the kernel and the resource layout.
@@ -51,16 +52,26 @@ NATIVE_VARIABLES = frozenset((
     "max_step_fraction", "start_from_linear", "point_x", "x_bow", "forward_speed",
     "heave_force_external", "pitch_moment_external", "froude_krylov_form", "validity",
     "excitation_form", "hull_interaction", "viscous_damping", "viscous_damping_factor",
-    "radiation_speed_terms"))
+    "radiation_speed_terms", "sea_state", "significant_wave_height", "peak_period",
+    "peak_enhancement", "wave_seed", "wave_components", "wave_table", "radiation_model"))
 
 #: The native FMU is a declared SUBSET of the pythonfmu FMU: these variables of
 #: fmu_src/catamaran_slave.py VARIABLES are not (yet) ported to native/, so the native FMU does not
 #: have them (absent from its modelDescription; their value references are unknown to it).  Its
 #: results equal the pythonfmu FMU's when these parameters are at their start values (tested).
 #: Every other variable must be implemented (check_ported): nothing is silently ignored.
-NOT_YET_NATIVE = frozenset((       # everything up to issue 10 is ported; issue 9 is not:
-    "sea_state", "significant_wave_height", "peak_period", "peak_enhancement", "wave_seed",
-    "wave_components", "wave_table", "radiation_model"))
+NOT_YET_NATIVE = frozenset()      # everything up to issues 9 and 10 is ported
+
+#: What the memory model (radiation_model = 'memory', fmu_src/sea_simulator.py) does not have:
+#: CatamaranMotions.model_check_parameters refuses any other value of these variables with
+#: radiation_model = 'memory' (fmi2Error "<name> = '<value>' is not available with
+#: radiation_model = 'memory'; allowed there: '<value>'"), and so does the native FMU, in this
+#: order, from this one table (generated into variables.h as MEMORY_REFUSES).
+MEMORY_MODEL_ONLY = (("viscous_damping", "off"), ("hull_interaction", "full"),
+                     ("excitation_form", "paper"), ("radiation_speed_terms", "stf"))
+
+#: String variables without choices (free text) the C code stores (catamaran_fmu.c)
+FREE_STRINGS = ("wave_table",)
 
 #: the values of the String variables the C code implements
 NATIVE_CHOICES = {"mode": ("linear", "quasi_nonlinear"),
@@ -71,7 +82,9 @@ NATIVE_CHOICES = {"mode": ("linear", "quasi_nonlinear"),
                                       "relative_motion"),
                   "radiation_speed_terms": ("stf", "gerritsma_beukelman"),   # = CAT_RS_*
                   "hull_interaction": ("full", "none", "speed_dependent"),   # = CAT_HI_*
-                  "viscous_damping": ("off", "on")}
+                  "viscous_damping": ("off", "on"),
+                  "sea_state": ("regular", "jonswap", "pierson_moskowitz", "table"),  # CAT_SEA_*
+                  "radiation_model": ("frequency", "memory")}
 
 
 #: the most values a String variable of the native FMU may have (VarInfo.choices)
@@ -93,7 +106,8 @@ def check_ported(variables):
                 for c in (v.choices or ()) if c not in NATIVE_CHOICES[v.name]]
     missing += [f"{v.name} choices {tuple(v.choices)} (native/model.h CAT_EXC_* expects "
                 f"{NATIVE_CHOICES[v.name]})" for v in variables
-                if v.name in ("excitation_form", "hull_interaction", "radiation_speed_terms")
+                if v.name in ("excitation_form", "hull_interaction", "radiation_speed_terms",
+                              "sea_state")
                 and tuple(v.choices) != NATIVE_CHOICES[v.name]]
     if missing:
         raise NativePortMissing(
@@ -210,10 +224,12 @@ def variables_header(variables, guid: str) -> str:
         lines.append(f"#define VR_{v.name} {i}")
     lines.append("static const VarInfo VARS[N_VARS] = {")
     for v in variables:
-        if v.type == "String" and not v.choices:     # a free string: not in the C table
-            if v.name not in NOT_YET_NATIVE:
+        if v.type == "String" and not v.choices:     # a free string: stored by catamaran_fmu.c
+            if v.name not in NOT_YET_NATIVE and v.name not in FREE_STRINGS:
                 raise NativePortMissing(f"{v.name}: a String variable without choices is not "
                                         f"supported by native/ (declare it in NOT_YET_NATIVE)")
+            if v.start:
+                raise NativePortMissing(f"{v.name}: the native FMU's free strings start empty")
             start = 0.0
         elif v.type == "String":
             start = v.choices.index(v.start)
@@ -233,6 +249,13 @@ def variables_header(variables, guid: str) -> str:
             f"{_c_string(v.unit) if v.unit else '0'}, {len(choices)}, {{{ch}}}, "
             f"{OUTPUT_NAMES.index(v.name) if v.name in OUTPUT_NAMES else -1}, "
             f"{int(v.name not in NOT_YET_NATIVE)}}},")
+    lines += ["};", "", "/* fmu_tools/native.py MEMORY_MODEL_ONLY: with radiation_model = 'memory' "
+              "only these values */", "typedef struct { int vr, allowed; } MemoryRefuses;",
+              f"#define N_MEMORY_REFUSES {len(MEMORY_MODEL_ONLY)}",
+              "static const MemoryRefuses MEMORY_REFUSES[N_MEMORY_REFUSES] = {"]
+    by_name = {v.name: v for v in variables}
+    for name, allowed in MEMORY_MODEL_ONLY:
+        lines.append(f"    {{VR_{name}, {by_name[name].choices.index(allowed)}}},")
     lines += ["};", "#endif", ""]
     return "\n".join(lines)
 

@@ -12,6 +12,7 @@
 
 #include "fmu_model.h"
 #include "model.h"
+#include "sea.h"
 #include "variables.h"
 
 const char *const MODEL_GUID = VARIABLES_GUID;
@@ -22,11 +23,16 @@ const char *const MODEL_GUID = VARIABLES_GUID;
 #define TIME_TOLERANCE_ABSOLUTE 1.0e-6     /* ... and TIME_TOLERANCE_ABSOLUTE */
 #define MSGLEN 4096
 
-/* everything an FMU state holds (plain data, serialized as bytes) */
+#define FREE_STRING_LEN 4096
+
+/* everything an FMU state holds (plain data, serialized as bytes); with radiation_model =
+ * 'memory' the sea simulator's state (cat_sea_get_state, sea_bytes) follows it */
 typedef struct {
     double val[N_VARS];          /* Real/Integer/Boolean values; String: index of the choice */
+    char wave_table[FREE_STRING_LEN];   /* the free String variable (VR_wave_table) */
     CatSimState sim;
     int sim_valid;
+    size_t sea_bytes;            /* 0: no sea simulator state follows */
     double time, start_time, stop_time;
     int stop_defined, initialized, model_built, has_error;
     char error[MSGLEN];
@@ -36,6 +42,8 @@ typedef struct {
     FmuInstance *inst;
     CatDatabase db;
     CatSimulator sim;
+    CatSea sea;                  /* radiation_model = 'memory' (sea_model.c) */
+    int memory;                  /* 1: the built model is sea, else sim */
     int out_index[N_VARS];       /* vr -> O_* index (outputs), else -1 */
     Saved s;                     /* s.sim is kept in sim.st while the simulator exists */
     int terminated;              /* GuardedSlave._terminated (not in the FMU state, as there) */
@@ -43,7 +51,16 @@ typedef struct {
 } Model;
 
 size_t model_size(void) { return sizeof(Model); }
-size_t model_state_size(void) { return sizeof(Saved); }
+size_t model_state_size(void *model) {
+    const Model *m = (const Model *)model;
+    return sizeof(Saved) + (m->s.model_built && m->memory ? cat_sea_state_size(&m->sea) : 0);
+}
+
+static const char *choice(const Model *m, int vr) { return VARS[vr].choices[(int)m->s.val[vr]]; }
+static int irregular(const Model *m) { return strcmp(choice(m, VR_sea_state), "regular") != 0; }
+static int memory_model(const Model *m) {
+    return strcmp(choice(m, VR_radiation_model), "memory") == 0;
+}
 
 /* ------------------------------------------------------------------ errors (GuardedSlave.fail) */
 static void fail(Model *m, const char *fmt, ...) {
@@ -136,8 +153,37 @@ static int check_parameters(Model *m, char *msg, size_t n) {
             count++;
         }
     }
-    if (!count && speed_message(m, m->s.val[VR_forward_speed], m->s.val[VR_wave_frequency],
-                                msg, n))
+    if (count) return count;
+    if (irregular(m) && !memory_model(m)) {       /* CatamaranMotions.model_check_parameters */
+        snprintf(msg, n, "radiation_model = '%s' is not allowed with sea_state = '%s': "
+                 "irregular seas need radiation_model = 'memory' (the frequency-domain "
+                 "coefficients hold for one encounter frequency only)",
+                 choice(m, VR_radiation_model), choice(m, VR_sea_state));
+        return 1;
+    }
+    if (memory_model(m)) {    /* what the memory model refuses (fmu_tools/native.py table) */
+        int i;
+        for (i = 0; i < N_MEMORY_REFUSES; i++) {
+            int v = MEMORY_REFUSES[i].vr;
+            if ((int)m->s.val[v] != MEMORY_REFUSES[i].allowed) {
+                snprintf(msg, n, "%s = '%s' is not available with radiation_model = 'memory'; "
+                         "allowed there: '%s'", VARS[v].name, choice(m, v),
+                         VARS[v].choices[MEMORY_REFUSES[i].allowed]);
+                return 1;
+            }
+        }
+    }
+    if (irregular(m)) {
+        double U = m->s.val[VR_forward_speed], uhi = cat_forward_speed_max(&m->db, 0.0);
+        char a[40];
+        if (!(0.0 <= U && U <= uhi * (1.0 + 1e-12))) {
+            snprintf(msg, n, "forward_speed = %s m/s is outside the allowed range [0, %.6g] m/s",
+                     R(U, a), uhi);
+            return 1;
+        }
+        return 0;
+    }
+    if (speed_message(m, m->s.val[VR_forward_speed], m->s.val[VR_wave_frequency], msg, n))
         count = 1;
     return count;
 }
@@ -183,6 +229,36 @@ static void sim_params(const Model *m, CatSimState *p) {
     p->point_x = v[VR_point_x];
 }
 
+static void sea_params(const Model *m, CatSeaParams *p) {   /* SeaSimulator(...) of the slave */
+    const double *v = m->s.val;
+    memset(p, 0, sizeof *p);
+    p->sea_state = (int)v[VR_sea_state];        /* index in SEA_STATES = CAT_SEA_* */
+    p->mode = strcmp(choice(m, VR_mode), "linear") == 0 ? CAT_LINEAR : CAT_QUASI_NONLINEAR;
+    p->froude_krylov_form = strcmp(choice(m, VR_froude_krylov_form), "paper") == 0
+                            ? CAT_FK_PAPER : CAT_FK_COMPLETE;
+    p->wave_amplitude = v[VR_wave_amplitude];
+    p->wave_frequency = v[VR_wave_frequency];
+    p->significant_wave_height = v[VR_significant_wave_height];
+    p->peak_period = v[VR_peak_period];
+    p->peak_enhancement = v[VR_peak_enhancement];
+    p->wave_seed = (long long)v[VR_wave_seed];
+    p->wave_components = (int)v[VR_wave_components];
+    p->wave_table = m->s.wave_table;
+    p->forward_speed = v[VR_forward_speed];
+    p->ramp_periods = v[VR_ramp_periods];
+    p->sinkage = v[VR_sinkage];
+    p->trim = v[VR_trim];
+    p->max_step_fraction = v[VR_max_step_fraction];
+    p->point_x = v[VR_point_x];
+}
+
+static void free_model(Model *m) {
+    if (!m->s.model_built) return;
+    if (m->memory) cat_sea_free(&m->sea); else cat_sim_free(&m->sim);
+    m->s.model_built = 0;
+    m->memory = 0;
+}
+
 static int any_non_finite(Model *m, char *names, size_t n) {   /* _non_finite_outputs */
     int vr, bad = 0;
     size_t used = 0;
@@ -197,16 +273,45 @@ static int any_non_finite(Model *m, char *names, size_t n) {   /* _non_finite_ou
 }
 
 /* CatamaranMotions.model_initialize: a new Simulator from the parameters */
+/* CatamaranMotions.model_initialize: a new Simulator (or SeaSimulator) from the parameters;
+ * on failure err holds "<Python exception type>: <message>" as the slave reports it */
 static int model_initialize(Model *m, char *err) {
     CatSimState p;
     double out[N_OUTPUTS];
-    if (m->s.model_built) { cat_sim_free(&m->sim); m->s.model_built = 0; }
+    char e2[CAT_ERRLEN];
+    free_model(m);
+    if (memory_model(m)) {                 /* radiation_model = 'memory': the SeaSimulator */
+        CatSeaParams q;
+        sea_params(m, &q);
+        if (cat_sea_init(&m->sea, &m->db, &q, e2) != 0) {
+            snprintf(err, CAT_ERRLEN, "ModelError: %s", e2);   /* the slave's ModelError */
+            return -1;
+        }
+        m->s.model_built = 1;
+        m->memory = 1;
+        if (m->sea.sea.dropped_energy_fraction > CAT_DROPPED_ENERGY_WARNING)
+            fmu_log(m->inst, fmi2Warning, "sea_state = '%s': %.2f %% of the spectrum's energy "
+                    "lies outside the database range and is left out (output "
+                    "dropped_wave_energy_fraction)", choice(m, VR_sea_state),
+                    100 * m->sea.sea.dropped_energy_fraction);
+        m->sea.st.ext3 = m->s.val[VR_heave_force_external];
+        m->sea.st.ext5 = m->s.val[VR_pitch_moment_external];
+        cat_sea_outputs(&m->sea, out);
+        copy_outputs(m, out);
+        return 0;
+    }
     sim_params(m, &p);
-    if (cat_sim_init(&m->sim, &m->db, &p, err) != 0) return -1;
+    if (cat_sim_init(&m->sim, &m->db, &p, e2) != 0) {
+        snprintf(err, CAT_ERRLEN, "ValueError: %s", e2);
+        return -1;
+    }
     m->s.model_built = 1;
     m->sim.st.ext3 = m->s.val[VR_heave_force_external];
     m->sim.st.ext5 = m->s.val[VR_pitch_moment_external];
-    if (cat_sim_outputs(&m->sim, out, err) != 0) return -1;
+    if (cat_sim_outputs(&m->sim, out, e2) != 0) {
+        snprintf(err, CAT_ERRLEN, "ValueError: %s", e2);
+        return -1;
+    }
     copy_outputs(m, out);
     return 0;
 }
@@ -242,13 +347,13 @@ int model_instantiate(FmuInstance *inst, void *model, const char *resources) {
 void model_free(void *model) {
     Model *m = (Model *)model;
     if (!m) return;
-    if (m->s.model_built) cat_sim_free(&m->sim);
+    free_model(m);
     cat_database_free(&m->db);
 }
 
 void model_reset(void *model) {            /* back to the instantiated state, start values */
     Model *m = (Model *)model;
-    if (m->s.model_built) cat_sim_free(&m->sim);
+    free_model(m);
     memset(&m->s, 0, sizeof m->s);
     m->terminated = 0;
     set_start_values(m);
@@ -290,7 +395,7 @@ void model_exit_initialization_mode(void *model) {
         return;
     }
     if (model_initialize(m, m->err) != 0) {
-        fail(m, "fmi2ExitInitializationMode: ValueError: %s", m->err);
+        fail(m, "fmi2ExitInitializationMode: %s", m->err);
         return;
     }
     if (any_non_finite(m, names, sizeof names)) {
@@ -298,6 +403,34 @@ void model_exit_initialization_mode(void *model) {
         return;
     }
     m->s.initialized = 1;
+}
+
+/* model_step with the SeaSimulator (radiation_model = 'memory'); a failed step is rolled back */
+static void sea_do_step(Model *m, double t, double dt, const double *saved_out) {
+    char a[40], b[40], c[40], names[MSGLEN], e2[CAT_ERRLEN];
+    double out[N_OUTPUTS], U = m->s.val[VR_forward_speed];
+    CatSea *sea = &m->sea;
+    size_t size = cat_sea_state_size(sea);
+    cat_sea_get_state(sea, sea->snapshot);
+    if ((U != sea->st.forward_speed && cat_sea_set_forward_speed(sea, U, m->err) != 0)
+        || (sea->st.ext3 = m->s.val[VR_heave_force_external],
+            sea->st.ext5 = m->s.val[VR_pitch_moment_external],
+            cat_sea_step(sea, dt, m->err) != 0)) {
+        memcpy(m->s.val, saved_out, N_VARS * sizeof(double));
+        cat_sea_set_state(sea, sea->snapshot, size, e2);
+        fail(m, "step from t = %s s by %s s failed: %s", R(t, a), R(dt, b), m->err);
+        return;
+    }
+    cat_sea_outputs(sea, out);
+    copy_outputs(m, out);
+    if (any_non_finite(m, names, sizeof names)) {
+        memcpy(m->s.val, saved_out, N_VARS * sizeof(double));
+        cat_sea_set_state(sea, sea->snapshot, size, e2);
+        fail(m, "step from t = %s s by %s s produced non-finite outputs (%s); outputs kept at "
+             "t = %s s", R(t, a), R(dt, b), names, R(t, c));
+        return;
+    }
+    m->s.time = t + dt;
 }
 
 /* GuardedSlave._do_step + CatamaranMotions.model_step */
@@ -338,6 +471,7 @@ void model_do_step(void *model, double t, double dt) {
         return;
     }
     memcpy(saved_out, m->s.val, sizeof saved_out);
+    if (m->memory) { sea_do_step(m, t, dt, saved_out); return; }
     snapshot = m->sim.st;
     U = m->s.val[VR_forward_speed];
     if ((U != m->sim.st.forward_speed && cat_sim_set_forward_speed(&m->sim, U, m->err) != 0)
@@ -428,7 +562,9 @@ void model_get_string(void *model, const fmi2ValueReference vr[], size_t n, fmi2
     Model *m = (Model *)model;
     size_t i;
     for (i = 0; i < n; i++)
-        v[i] = known_vr(vr[i], T_STRING) ? VARS[vr[i]].choices[(int)m->s.val[vr[i]]] : "";
+        v[i] = !known_vr(vr[i], T_STRING) ? ""
+               : VARS[vr[i]].n_choices ? VARS[vr[i]].choices[(int)m->s.val[vr[i]]]
+               : m->s.wave_table;                      /* the free String (FREE_STRINGS) */
     refuse_unknown(m, "fmi2GetString", vr, n, T_STRING);
 }
 
@@ -457,6 +593,17 @@ static void set_values(Model *m, const char *fn, const fmi2ValueReference vr[], 
                  fn, v->name);
             continue;
         }
+        if (type == T_STRING && v->n_choices == 0) {     /* the free String: wave_table */
+            const char *sv = str[i] ? str[i] : "";
+            if (strlen(sv) >= FREE_STRING_LEN) {
+                fail(m, "%s: %s is longer than %d characters; value rejected", fn, v->name,
+                     FREE_STRING_LEN - 1);
+                continue;
+            }
+            if (v->causality == C_PARAMETER && strcmp(sv, m->s.wave_table) != 0) changed = 1;
+            snprintf(m->s.wave_table, sizeof m->s.wave_table, "%s", sv);
+            continue;
+        }
         if (type == T_STRING) {
             int c, found = -1;
             const char *sv = str[i] ? str[i] : "";
@@ -480,7 +627,8 @@ static void set_values(Model *m, const char *fn, const fmi2ValueReference vr[], 
             value = ((const fmi2Boolean *)values)[i] ? 1.0 : 0.0;
         }
         bad = check_value(v, value, msg, sizeof msg);
-        if (!bad && v->causality == C_INPUT && m->s.initialized && vr[i] == VR_forward_speed)
+        if (!bad && v->causality == C_INPUT && m->s.initialized && vr[i] == VR_forward_speed
+            && !irregular(m))          /* irregular: checked against every wave component */
             bad = speed_message(m, value, m->s.val[VR_wave_frequency], msg, sizeof msg);
         if (bad) {
             fail(m, "%s: %s; value rejected", fn, msg);
@@ -499,11 +647,15 @@ static void set_values(Model *m, const char *fn, const fmi2ValueReference vr[], 
             return;
         }
         /* model_parameters_changed: sim.set_wave(amplitude, frequency) */
-        if (cat_sim_set_wave(&m->sim, m->s.val[VR_wave_amplitude], m->s.val[VR_wave_frequency],
-                             m->err) != 0) {
+        if (m->memory ? cat_sea_set_wave(&m->sea, m->s.val[VR_wave_amplitude],
+                                         m->s.val[VR_wave_frequency], m->err) != 0
+            : cat_sim_set_wave(&m->sim, m->s.val[VR_wave_amplitude], m->s.val[VR_wave_frequency],
+                               m->err) != 0) {
             for (vr2 = 0; vr2 < N_VARS; vr2++)
                 if (VARS[vr2].causality == C_PARAMETER) m->s.val[vr2] = previous[vr2];
-            m->sim.st.wave_amplitude = m->s.val[VR_wave_amplitude];
+            if (m->memory) cat_sea_set_wave(&m->sea, m->s.val[VR_wave_amplitude],
+                                            m->sea.st.wave_frequency, m->err);
+            else m->sim.st.wave_amplitude = m->s.val[VR_wave_amplitude];
             fail(m, "%s: ValueError: %s", fn, m->err);
         }
     }
@@ -533,18 +685,28 @@ void model_state_save(void *model, void *buffer) {
     Model *m = (Model *)model;
     Saved *s = (Saved *)buffer;
     *s = m->s;
-    s->sim_valid = m->s.model_built;
-    if (m->s.model_built) s->sim = m->sim.st;
+    s->sim_valid = m->s.model_built && !m->memory;
+    s->sea_bytes = 0;
+    if (s->sim_valid) s->sim = m->sim.st;
+    if (m->s.model_built && m->memory) {
+        s->sea_bytes = cat_sea_state_size(&m->sea);
+        cat_sea_get_state(&m->sea, (unsigned char *)buffer + sizeof(Saved));
+    }
 }
 
-void model_state_restore(void *model, const void *buffer) {
+void model_state_restore(void *model, const void *buffer, size_t size) {
     Model *m = (Model *)model;
     const Saved *s = (const Saved *)buffer;
     int vr, params_changed = 0;
+    if (size < sizeof(Saved) || size != sizeof(Saved) + s->sea_bytes) {
+        fail(m, "fmi2SetFMUstate: invalid FMU state (%lu bytes)", (unsigned long)size);
+        return;
+    }
     for (vr = 0; vr < N_VARS; vr++)
         if ((VARS[vr].causality == C_PARAMETER || VARS[vr].causality == C_CALCULATED_PARAMETER)
             && s->val[vr] != m->s.val[vr])
             params_changed = 1;
+    params_changed |= strcmp(s->wave_table, m->s.wave_table) != 0;
     {
         int built = m->s.model_built;
         m->s = *s;
@@ -552,12 +714,18 @@ void model_state_restore(void *model, const void *buffer) {
     }
     if (s->initialized && (params_changed || !m->s.model_built)) {
         if (model_initialize(m, m->err) != 0) {
-            fail(m, "fmi2SetFMUstate: ValueError: %s", m->err);
+            fail(m, "fmi2SetFMUstate: %s", m->err);
             return;
         }
     }
-    if (s->sim_valid && m->s.model_built
+    if (m->s.model_built && !m->memory && s->sim_valid
         && cat_sim_set_state(&m->sim, &m->db, &s->sim, m->err) != 0) {
+        fail(m, "fmi2SetFMUstate: ValueError: %s", m->err);
+        return;
+    }
+    if (m->s.model_built && m->memory && s->sea_bytes
+        && cat_sea_set_state(&m->sea, (const unsigned char *)buffer + sizeof(Saved),
+                             s->sea_bytes, m->err) != 0) {
         fail(m, "fmi2SetFMUstate: ValueError: %s", m->err);
         return;
     }

@@ -92,6 +92,8 @@ def drive(fmus, which, params, n, dt=0.01, events=None, log=None, start_time=0.0
             s.setString([s.vr[k]], [v])
         elif isinstance(v, bool):
             s.setBoolean([s.vr[k]], [v])
+        elif isinstance(v, int):
+            s.setInteger([s.vr[k]], [v])
         else:
             s.setReal([s.vr[k]], [v])
     s.exitInitializationMode()
@@ -957,3 +959,202 @@ def test_viscous_damping_amplitude_speed_change_and_state(fmus, speed, mode):
               140: [("serialize", None)]}
     nat, _ = assert_agree(fmus, params, 170, events=events)
     assert np.array_equal(nat[111:131], nat[31:51])      # the replay, up to the change
+
+
+# ------------------------------------------------------------------------------ irregular seas
+#: radiation_model = 'memory' (the SeaSimulator, native/sea_model.c): regular and irregular
+#: seas, linear and quasi-non-linear, Fn 0 and 0.226 (moving = True)
+MEMORY_MATRIX = {
+    "memory_regular_linear": ({"wave_amplitude": 0.03, "wave_frequency": 5.5,
+                               "mode": "linear"}, True),
+    "memory_regular_qnl": ({"wave_amplitude": 0.04, "wave_frequency": 5.0}, True),
+    "memory_regular_qnl_Fn0": ({"wave_amplitude": 0.04, "wave_frequency": 5.0}, False),
+    "jonswap_linear_Fn0": ({"sea_state": "jonswap", "significant_wave_height": 0.06,
+                            "peak_period": 1.4, "mode": "linear"}, False),
+    "jonswap_qnl_Fn0.226": ({"sea_state": "jonswap", "significant_wave_height": 0.08,
+                             "peak_period": 1.4, "wave_seed": 7}, True),
+    "jonswap_qnl_Fn0_paper_fk": ({"sea_state": "jonswap", "significant_wave_height": 0.08,
+                                  "peak_period": 1.5, "froude_krylov_form": "paper",
+                                  "peak_enhancement": 5.0}, False),
+    "pierson_moskowitz_linear_Fn0.226": ({"sea_state": "pierson_moskowitz",
+                                          "significant_wave_height": 0.06, "peak_period": 1.3,
+                                          "mode": "linear", "wave_components": 60}, True),
+    "pierson_moskowitz_qnl_Fn0_point": ({"sea_state": "pierson_moskowitz",
+                                         "significant_wave_height": 0.1, "peak_period": 1.5,
+                                         "point_x": 0.6, "sinkage": 0.005,
+                                         "wave_seed": 123456}, False),
+}
+
+
+def memory_params(params, moving, speed):
+    return dict(params, radiation_model="memory", ramp_periods=params.get("ramp_periods", 2.0),
+                forward_speed=speed if moving else 0.0)
+
+
+@pytest.mark.parametrize("case", list(MEMORY_MATRIX))
+def test_memory_radiation_and_irregular_seas_same_outputs_as_pythonfmu(fmus, speed, case):
+    params, moving = MEMORY_MATRIX[case]
+    nat, _ = assert_agree(fmus, memory_params(params, moving, speed), 200)
+    assert np.ptp(nat[:, REAL_OUTPUTS.index("heave")]) > 0
+
+
+@pytest.mark.parametrize("sea_state", ["jonswap", "pierson_moskowitz"])
+def test_irregular_speed_change_external_force_save_restore_serialize(fmus, speed, sea_state):
+    """Mid-run: a forward-speed change (excitation tables re-prepared in C, phases continuous),
+    external forces, a state saved, restored and restored again from bytes (memory states
+    and phases included): both FMUs agree, the replays are exact."""
+    params = memory_params({"sea_state": sea_state, "significant_wave_height": 0.07,
+                            "peak_period": 1.4, "wave_components": 150}, True, speed)
+    events = {40: [("save", None)],
+              60: [("real", {"forward_speed": 0.5 * speed, "heave_force_external": 12.0,
+                             "pitch_moment_external": -3.0})],
+              100: [("restore", None)],
+              140: [("serialize", None)]}
+    nat, _ = assert_agree(fmus, params, 180, events=events)
+    assert np.array_equal(nat[101:121], nat[41:61])
+    assert np.array_equal(nat[141:161], nat[41:61])
+    j = REAL_OUTPUTS.index("encounter_frequency")
+    assert len(set(np.round(nat[:, j], 12))) == 2                  # two speeds
+
+
+def test_wave_table_sea_same_outputs_as_pythonfmu(fmus, speed, work):
+    table = work / "waves.txt"
+    table.write_text("# frequency amplitude phase\n4.0 0.01 0.3\n5.2 0.02 -1.0  # peak\n"
+                     "\n6.1 0.008 2.5\n")
+    params = memory_params({"sea_state": "table", "wave_table": str(table)}, True, speed)
+    nat, _ = assert_agree(fmus, params, 150)
+    assert nat[-1, REAL_OUTPUTS.index("encounter_frequency")] == \
+        pytest.approx(5.2 + 5.2 ** 2 * speed / 9.81, rel=1e-12)
+
+
+def test_dropped_energy_warning_and_output_same(fmus):
+    """A spectrum with energy outside the database range: dropped_wave_energy_fraction > 1 %,
+    logged as a warning by both FMUs with the same text."""
+    params = memory_params({"sea_state": "jonswap", "significant_wave_height": 0.05,
+                            "peak_period": 2.5}, False, 0.0)
+    logs = {}
+    for which in ("native", "python"):
+        logs[which] = Logged()
+        rows = drive(fmus, which, params, 3, log=logs[which])
+        dropped = rows[0, REAL_OUTPUTS.index("dropped_wave_energy_fraction")]
+        assert dropped > 0.01
+    warn = [m for st, m in logs["native"].messages if st == 1]
+    assert warn and warn == [m for st, m in logs["python"].messages if st == 1]
+    assert "% of the spectrum's energy lies outside the database range" in warn[0]
+
+
+SEA_BAD = [
+    ({"wave_components": 0}, "wave_components = 0 is outside"),
+    ({"peak_period": 0.0}, "peak_period = 0.0 is outside"),
+    ({"peak_period": -1.0}, "peak_period = -1.0 is outside"),
+    ({"significant_wave_height": 2000.0}, "significant_wave_height = 2000.0 is outside"),
+    ({"peak_period": 2e4}, "peak_period = 20000.0 is outside"),
+    ({"peak_enhancement": 30.0}, "peak_enhancement = 30.0 is outside"),
+    ({"wave_seed": -3}, "wave_seed = -3 is outside"),
+    ({"radiation_model": "frequency"}, "irregular seas need radiation_model = 'memory'"),
+    ({"viscous_damping": "on"}, "viscous_damping = 'on' is not available"),
+    ({"excitation_form": "zero_speed"}, "excitation_form = 'zero_speed' is not available"),
+    ({"forward_speed": 40.0}, "forward_speed = 40.0 m/s is outside"),
+    ({"sea_state": "table", "wave_table": "/nonexistent/waves.txt"}, "is not a readable file"),
+    ({"sea_state": "table", "wave_table": "OUTSIDE"}, "component(s) outside the database"),
+    ({"sea_state": "table", "wave_table": "TWO_COLUMNS"}, "need 3 columns"),
+    ({"sea_state": "table", "wave_table": "NEGATIVE"}, "amplitudes >= 0"),
+]
+
+
+@pytest.mark.parametrize("bad,expected", SEA_BAD, ids=[str(b) for b, _ in SEA_BAD])
+def test_bad_sea_parameters_same_status_and_message(fmus, work, bad, expected):
+    files = {"OUTSIDE": "4.0 0.01 0.0\n60.0 0.01 0.0\n0.1 0.02 1.0\n",
+             "TWO_COLUMNS": "4.0 0.01\n5.0 0.02\n", "NEGATIVE": "4.0 -0.01 0.0\n"}
+    bad = dict(bad)
+    if bad.get("wave_table") in files:
+        path = work / f"{bad['wave_table']}.txt"
+        path.write_text(files[bad["wave_table"]])
+        bad["wave_table"] = str(path)
+    params = dict({"sea_state": "jonswap", "radiation_model": "memory",
+                   "significant_wave_height": 0.05, "peak_period": 1.4}, **bad)
+
+    def run(which):
+        log = Logged()
+        s = open_slave(fmus[which], fmus["unzipped"][which], "bad_sea", log=log, init=False)
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        statuses = []
+        for k, v in params.items():
+            setter = (s.setString if isinstance(v, str) else
+                      s.setInteger if isinstance(v, int) else s.setReal)
+            statuses.append(status_of(setter, [s.vr[k]], [v]))
+        statuses += [status_of(s.exitInitializationMode), status_of(s.doStep, 0.0, 0.01)]
+        outputs = s.getReal([s.vr[k] for k in REAL_OUTPUTS])
+        s.freeInstance()
+        return statuses, log.errors(), outputs
+    (st_n, msg_n, out_n), (st_p, msg_p, _) = run("native"), run("python")
+    print("\n" + "\n".join(msg_n))
+    assert st_n == st_p and 3 in st_n
+    assert msg_n == msg_p
+    assert any(expected in m for m in msg_n), msg_n
+    assert all(math.isfinite(x) for x in out_n)
+
+
+def test_sea_kernel_components_and_rng_equal_numpy(database, work):
+    """The wave components of the C kernel (native/sea_state.c, numpy's default_rng in
+    native/pcg64.c) equal fmu_src/sea_state.py's for many seeds: frequencies to 1e-15
+    relative, amplitudes and phases bit for bit; and the PCG64 stream itself equals numpy's
+    (tests/native_sea_driver.c, n_steps = 0 prints the components)."""
+    from fmu_src.database import load_database  # noqa: PLC0415
+    from fmu_src.model import wave_frequency_range  # noqa: PLC0415
+    from fmu_src.sea_state import spectrum_components  # noqa: PLC0415
+    db = load_database(database)
+    res = work / "sea_db.bin"
+    native.write_database_resource(db, res)
+    exe = _sea_driver(work)
+    lo, hi = wave_frequency_range(db, 0.0)
+    worst = 0.0
+    seeds = [0, 1, 2, 7, 42, 1000, 65535, 2 ** 31 - 1] + list(range(100, 140))
+    for seed in seeds:
+        for sea, gam, n in ((1, 3.3, 150), (2, 1.0, 37)):
+            out = subprocess.run([str(exe), str(res), str(sea), "1", "0.03", "5.0", "0.07",
+                                  "1.4", repr(gam), str(seed), str(n), "-", "0.0", "0", "0.01"],
+                                 capture_output=True, text=True, check=True).stdout
+            got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
+            ref = spectrum_components(0.07, 1.4, gam, n, seed, (lo, hi))
+            assert np.array_equal(got[:, 1], ref.amplitude), seed
+            assert np.array_equal(got[:, 2], ref.phase), seed           # = 2 pi u, the stream
+            worst = max(worst, float(np.max(np.abs(got[:, 0] - ref.frequency)
+                                            / ref.frequency)))
+    print(f"\ncomponents of {2 * len(seeds)} seas: frequencies within {worst:.3g} relative")
+    assert worst <= 1e-15
+
+
+def _sea_driver(work):
+    exe = work / "sea_driver"
+    if not exe.exists():
+        subprocess.run(["gcc", "-std=c99", "-O2", "-I", str(ROOT / "native"),
+                        str(ROOT / "tests" / "native_sea_driver.c")]
+                       + [str(ROOT / "native" / f) for f in ("sea_model.c", "sea_state.c",
+                                                              "pcg64.c", "model.c", "validity.c",
+                                                              "viscous.c")]
+                       + ["-o", str(exe), "-lm"], check=True)
+    return exe
+
+
+def test_pcg64_stream_equals_numpy_default_rng(work):
+    """random() of native/pcg64.c against numpy.random.default_rng(seed).random() for 200
+    seeds up to 2^63 - 1 (one and two 32-bit entropy words), 2000 numbers each: bit-identical."""
+    src = work / "pcg_driver.c"
+    src.write_text('#include <stdio.h>\n#include <stdlib.h>\n#include "pcg64.h"\n'
+                   "int main(int c, char **v) { CatPcg64 g; int i, n = atoi(v[2]);\n"
+                   "  cat_pcg64_seed(&g, strtoull(v[1], 0, 10));\n"
+                   '  for (i = 0; i < n; i++) printf("%.17g\\n", cat_pcg64_random(&g));\n'
+                   "  return c < 3; }\n")
+    exe = work / "pcg_driver"
+    subprocess.run(["gcc", "-std=c99", "-O2", "-I", str(ROOT / "native"), str(src),
+                    str(ROOT / "native" / "pcg64.c"), "-o", str(exe)], check=True)
+    rng = np.random.default_rng(2024)
+    seeds = [0, 1, 2 ** 32 - 1, 2 ** 32, 2 ** 63 - 1] + [int(v) for v in
+                                                         rng.integers(0, 2 ** 63 - 1, 195)]
+    for seed in seeds:
+        out = subprocess.run([str(exe), str(seed), "2000"], capture_output=True, text=True,
+                             check=True).stdout
+        got = np.array([float(v) for v in out.split()])
+        assert np.array_equal(got, np.random.default_rng(seed).random(2000)), seed

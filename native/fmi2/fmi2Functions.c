@@ -18,11 +18,11 @@ struct FmuInstance {
     void *model;
 };
 
-#define STATE_MAGIC "CATMST01"
+#define STATE_MAGIC "CATMST02"
 
 typedef struct {
     char magic[8];
-    unsigned long long size;      /* model_state_size() of the writer */
+    unsigned long long size;      /* the state's size (model_state_size() at the save) */
 } StateHeader;
 
 void fmu_log(FmuInstance *inst, fmi2Status status, const char *fmt, ...) {
@@ -216,19 +216,35 @@ GETSET(Boolean, fmi2Boolean, boolean)
 GETSET(String, fmi2String, string)
 
 /* ------------------------------------------------------------------ FMU state */
+/* an FMU state is a box: its size, then model_state_size() bytes of the model at the save */
+#define BOX_HEADER 16                     /* keeps the model's bytes 16-byte aligned */
+
+static size_t box_size(const void *box) { return *(const size_t *)box; }
+static unsigned char *box_data(void *box) { return (unsigned char *)box + BOX_HEADER; }
+
+static void *box_alloc(void *box, size_t size) {     /* reuse a box of the right size */
+    if (box && box_size(box) == size) return box;
+    free(box);
+    box = malloc(BOX_HEADER + size);
+    if (box) *(size_t *)box = size;
+    return box;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
+    size_t size;
     BEGIN(c);
     if (!state) { fmu_log(inst, fmi2Error, "fmi2GetFMUstate: NULL argument"); END; }
-    if (!*state) *state = malloc(model_state_size());
+    size = model_state_size(inst->model);
+    *state = box_alloc(*state, size);
     if (!*state) { fmu_log(inst, fmi2Error, "fmi2GetFMUstate: out of memory"); END; }
-    model_state_save(inst->model, *state);
+    model_state_save(inst->model, box_data(*state));
     END;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
     BEGIN(c);
     if (!state) { fmu_log(inst, fmi2Error, "fmi2SetFMUstate: invalid FMU state (NULL)"); END; }
-    model_state_restore(inst->model, state);
+    model_state_restore(inst->model, box_data(state), box_size(state));
     END;
 }
 
@@ -240,9 +256,11 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size) {
     BEGIN(c);
-    (void)state;
-    if (!size) { fmu_log(inst, fmi2Error, "fmi2SerializedFMUstateSize: NULL argument"); END; }
-    *size = sizeof(StateHeader) + model_state_size();
+    if (!size || !state) {
+        fmu_log(inst, fmi2Error, "fmi2SerializedFMUstateSize: NULL argument");
+        END;
+    }
+    *size = sizeof(StateHeader) + box_size(state);
     END;
 }
 
@@ -250,17 +268,17 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte d
                                  size_t size) {
     StateHeader h;
     BEGIN(c);
-    if (!state || !data || size < sizeof h + model_state_size()) {
+    if (!state || !data || size < sizeof h + box_size(state)) {
         fmu_log(inst, fmi2Error, "fmi2SerializeFMUstate: invalid state or buffer too small "
                 "(%lu bytes, %lu needed)", (unsigned long)size,
-                (unsigned long)(sizeof h + model_state_size()));
+                (unsigned long)(state ? sizeof h + box_size(state) : sizeof h));
         END;
     }
     memset(&h, 0, sizeof h);
     memcpy(h.magic, STATE_MAGIC, 8);
-    h.size = model_state_size();
+    h.size = box_size(state);
     memcpy(data, &h, sizeof h);
-    memcpy(data + sizeof h, state, model_state_size());
+    memcpy(data + sizeof h, box_data(state), box_size(state));
     END;
 }
 
@@ -268,21 +286,16 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte data[], size_
                                    fmi2FMUstate *state) {
     StateHeader h;
     BEGIN(c);
-    if (!data || !state || size != sizeof h + model_state_size()) {
+    if (data && size >= sizeof h) memcpy(&h, data, sizeof h);
+    if (!data || !state || size < sizeof h || memcmp(h.magic, STATE_MAGIC, 8) != 0
+        || h.size != size - sizeof h) {
         fmu_log(inst, fmi2Error, "fmi2DeSerializeFMUstate: not a serialized FMU state of this "
-                "FMU (%lu bytes, %lu expected)", (unsigned long)size,
-                (unsigned long)(sizeof h + model_state_size()));
+                "FMU (%lu bytes, bad header)", (unsigned long)size);
         END;
     }
-    memcpy(&h, data, sizeof h);
-    if (memcmp(h.magic, STATE_MAGIC, 8) != 0 || h.size != model_state_size()) {
-        fmu_log(inst, fmi2Error, "fmi2DeSerializeFMUstate: not a serialized FMU state of this "
-                "FMU (bad header)");
-        END;
-    }
-    if (!*state) *state = malloc(model_state_size());
+    *state = box_alloc(*state, (size_t)h.size);
     if (!*state) { fmu_log(inst, fmi2Error, "fmi2DeSerializeFMUstate: out of memory"); END; }
-    memcpy(*state, data + sizeof h, model_state_size());
+    memcpy(box_data(*state), data + sizeof h, (size_t)h.size);
     END;
 }
 

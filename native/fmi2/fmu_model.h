@@ -43,9 +43,11 @@ void model_set_boolean(void *model, const fmi2ValueReference vr[], size_t n,
                        const fmi2Boolean value[]);
 void model_set_string(void *model, const fmi2ValueReference vr[], size_t n,
                       const fmi2String value[]);
-/* FMU state: plain bytes (no pointers) of model_state_size() */
-size_t model_state_size(void);
+/* FMU state: plain bytes (no pointers); model_state_size(model) bytes are needed to save the
+ * model now (it depends on the configuration: wave components, memory states); restore gets
+ * the size the state was saved with and checks it */
+size_t model_state_size(void *model);
 void model_state_save(void *model, void *buffer);
-void model_state_restore(void *model, const void *buffer);   /* logs on failure */
+void model_state_restore(void *model, const void *buffer, size_t size);   /* logs on failure */
 
 #endif
