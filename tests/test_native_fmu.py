@@ -227,8 +227,7 @@ def test_shipped_sources_build_a_working_library(fmus, work):
     assert "cc -std=c99" in (src / "BUILD.txt").read_text()
     lib = src / "rebuilt.so"
     subprocess.run(["gcc", "-std=c99", "-O2", "-shared", "-fPIC", "-I.", "-Ifmi2",
-                    "fmi2/fmi2Functions.c", "catamaran_fmu.c", "model.c", "validity.c",
-                    "viscous.c", "-o", str(lib), "-lm"],
+                    *native.SOURCES, "-o", str(lib), "-lm"],
                    cwd=src, check=True, capture_output=True)
     get_version = ctypes.CDLL(str(lib)).fmi2GetVersion
     get_version.restype = ctypes.c_char_p
@@ -311,8 +310,7 @@ def test_memory_clean_under_sanitizers_and_valgrind(fmus, work, speed):
            "-fno-omit-frame-pointer", "-g", "-O1"]
     lib = work / "asan_lib.so"
     subprocess.run(["gcc", "-std=c99", *san, "-shared", "-fPIC", "-I.", "-Ifmi2",
-                    "fmi2/fmi2Functions.c", "catamaran_fmu.c", "model.c", "validity.c",
-                    "viscous.c", "-o", str(lib), "-lm"],
+                    *native.SOURCES, "-o", str(lib), "-lm"],
                    cwd=unz / "sources", check=True, capture_output=True)
     host_src = str(ROOT / "fmu_tools" / "c_host" / "fmi2_win_host.c")
     inc = ["-I", str(fmi_headers_dir()), "-D_POSIX_C_SOURCE=200112L"]
@@ -617,7 +615,7 @@ def test_database_resource_follows_the_documented_layout(database, fmus):
         blob = zf.read("resources/catamaran_database.bin")
     assert blob[:8] == b"CATMDB\x00\x01"
     bom, version, nx, nd, no, nk = struct.unpack("<6I", blob[8:32])
-    assert (bom, version) == (0x01020304, 3)
+    assert (bom, version) == (0x01020304, 4)
     assert (nx, nd, no, nk) == (db.x.size, db.draught.size, db.omega.size, db.wavenumber.size)
     data = np.frombuffer(blob, dtype="<f8", offset=32)
     attrs, data = data[:12], data[12:]
@@ -642,6 +640,20 @@ def test_database_resource_follows_the_documented_layout(database, fmus):
         n = int(np.prod(shape))
         got, data = data[:n].reshape(shape), data[n:]
         assert np.array_equal(got, ref.get(name, getattr(db, name, None))), name
+    # layout 4: the memory fit of the SeaSimulator (the Python FMU computes it at load)
+    from fmu_src.model import HullModel  # noqa: PLC0415
+    from fmu_src.memory_radiation import fit_database  # noqa: PLC0415
+    hull = HullModel(db)
+    fit = fit_database(db, hull.levels, hull._pad)
+    rho, m = fit.readout()
+    nl, ns = (int(v) for v in data[:2])
+    assert (nl, ns) == (hull.levels.size, fit.state_poles.shape[1])
+    data = data[2:]
+    for name, ref in zip(native.DB_MEMORY_ARRAYS,
+                         (hull.levels, fit.state_poles.real, fit.state_poles.imag, fit.a_inf,
+                          rho.real, rho.imag, m.real, m.imag)):
+        got, data = data[:ref.size].reshape(ref.shape), data[ref.size:]
+        assert np.array_equal(got, ref), name
     assert data.size == 0
 
 
