@@ -267,6 +267,32 @@ s.reset()
 s.freeFMUstate(saved)
 s.freeFMUstate(state)
 s.freeInstance()
+s = open_slave(fmu, unzipped, "sea", log=log, init=False)     # the sea kernel (sea_model.c)
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.setString([s.vr["sea_state"], s.vr["radiation_model"]], ["jonswap", "memory"])
+s.setReal([s.vr["significant_wave_height"], s.vr["peak_period"]], [0.08, 1.4])
+s.setInteger([s.vr["wave_components"]], [40])
+s.exitInitializationMode()
+saved = s.getFMUstate()
+for k in range(10):
+    s.doStep(0.01 * k, 0.01)
+s.setReal([s.vr["forward_speed"]], [speed])
+s.doStep(0.1, 0.01)
+s.setReal([s.vr["forward_speed"]], [40.0])
+status_of(s.doStep, 0.11, 0.01)                       # refused speed: rolled back
+state = s.deSerializeFMUstate(s.serializeFMUstate(saved))
+s.setFMUstate(state)
+s.freeFMUstate(saved)
+s.freeFMUstate(state)
+s.freeInstance()
+s = open_slave(fmu, unzipped, "table", log=log, init=False)
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.setString([s.vr["sea_state"], s.vr["radiation_model"], s.vr["wave_table"]],
+            ["table", "memory", "/nonexistent"])
+status_of(s.exitInitializationMode)
+s.freeInstance()
 for mode in ("linear", "quasi_nonlinear"):     # the viscous drag (viscous.c), validity = error
     s = open_slave(fmu, unzipped, "viscous", log=log, init=False)
     s.setupExperiment(startTime=0.0)
@@ -294,8 +320,11 @@ def _host_args(fmus, unzipped, n, params, outputs, uri_prefix="file://"):
     """Arguments of fmu_tools/c_host/fmi2_win_host.c after the library path."""
     md = read_model_description(str(fmus["native"]))
     vr = {v.name: v.valueReference for v in md.modelVariables}
+    def arg(k, v):
+        kind = "s:" if isinstance(v, str) else "i:" if isinstance(v, int) else ""
+        return f"{kind}{vr[k]}={v if kind else repr(v)}"
     return ([uri_prefix + str(unzipped / "resources"), md.guid, str(n), "0.01"]
-            + [f"{vr[k]}={v!r}" for k, v in params.items()] + ["--"]
+            + [arg(k, v) for k, v in params.items()] + ["--"]
             + [str(vr[k]) for k in outputs])
 
 
@@ -803,7 +832,17 @@ def _wine():
         (p for p in ("/usr/lib/wine/wine64",) if os.path.isfile(p)), None)
 
 
-def test_win64_dll_under_wine_same_outputs_as_linux(fmus, work, speed):
+WINE_CASES = {
+    "regular": {"wave_frequency": 6.0, "wave_amplitude": 0.04},
+    "jonswap_memory_qnl": {"sea_state": "jonswap", "radiation_model": "memory",   # < 1 %
+                           "significant_wave_height": 0.07, "peak_period": 2.2,  # dropped:
+                           "peak_enhancement": 10.0, "wave_seed": 11,            # no warning
+                           "wave_components": 150},
+}
+
+
+@pytest.mark.parametrize("case", list(WINE_CASES))
+def test_win64_dll_under_wine_same_outputs_as_linux(fmus, work, speed, case):
     from fmu_tools.shim import fmi_headers_dir  # noqa: PLC0415
     dll = fmus["unzipped"]["native"] / "binaries" / "win64" / "CatamaranMotionsNative.dll"
     wine = _wine()
@@ -814,7 +853,7 @@ def test_win64_dll_under_wine_same_outputs_as_linux(fmus, work, speed):
     subprocess.run([native.MINGW_CC, "-std=c99", "-O1", "-I", str(fmi_headers_dir()),
                     str(ROOT / "fmu_tools" / "c_host" / "fmi2_win_host.c"), "-o", str(exe)],
                    check=True, capture_output=True)
-    params = {"forward_speed": speed, "wave_frequency": 6.0, "wave_amplitude": 0.04}
+    params = dict(WINE_CASES[case], forward_speed=speed)
     names = ["heave", "pitch", "heave_acceleration", "bow_relative_motion",
              "heave_force_hydrostatic", "pitch_moment_radiation"]
     n = 120

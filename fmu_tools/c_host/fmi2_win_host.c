@@ -5,7 +5,8 @@
  *   x86_64-w64-mingw32-gcc -std=c99 -O1 -I <fmpy>/c-code fmi2_win_host.c -o host.exe
  *   host.exe <library> <resource-uri> <guid> <n_steps> <step> vr=value ... -- vr vr ...
  *
- * Sets the Real parameters/inputs vr=value in initialization mode, runs n_steps steps, prints
+ * Sets the Real parameters/inputs vr=value (Integer: i:vr=value, String: s:vr=value) in
+ * initialization mode, runs n_steps steps, prints
  * the listed Real variables after each step (%.17g), then restores the FMU state saved at
  * n_steps/2 from its serialized bytes, re-runs the second half and prints "REPLAY OK" when the
  * replay is bitwise identical.  Exit status 0 only if every call returned fmi2OK.
@@ -46,9 +47,11 @@ int main(int argc, char **argv) {
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     fmi2Component c;
     fmi2FMUstate state = NULL, state2 = NULL;
-    fmi2ValueReference set_vr[64], get_vr[64];
+    fmi2ValueReference set_vr[64], get_vr[64], int_vr[64], str_vr[64];
     double set_val[64], got[64], *rows;
-    size_t n_set = 0, n_get = 0, size, i, k;
+    fmi2Integer int_val[64];
+    fmi2String str_val[64];
+    size_t n_set = 0, n_get = 0, n_int = 0, n_str = 0, size, i, k;
     int a, n, half, sep = 0;
     double dt;
     fmi2Byte *bytes;
@@ -57,7 +60,13 @@ int main(int argc, char **argv) {
     dt = atof(argv[5]);
     for (a = 6; a < argc; a++) {
         if (strcmp(argv[a], "--") == 0) { sep = 1; continue; }
-        if (!sep) {
+        if (!sep && strncmp(argv[a], "i:", 2) == 0) {
+            int_vr[n_int] = (fmi2ValueReference)strtoul(argv[a] + 2, NULL, 10);
+            int_val[n_int++] = atoi(strchr(argv[a], '=') + 1);
+        } else if (!sep && strncmp(argv[a], "s:", 2) == 0) {
+            str_vr[n_str] = (fmi2ValueReference)strtoul(argv[a] + 2, NULL, 10);
+            str_val[n_str++] = strchr(argv[a], '=') + 1;
+        } else if (!sep) {
             set_vr[n_set] = (fmi2ValueReference)strtoul(argv[a], NULL, 10);
             set_val[n_set++] = atof(strchr(argv[a], '=') + 1);
         } else {
@@ -69,7 +78,7 @@ int main(int argc, char **argv) {
 #define F(name) fmi2##name##TYPE *name = (fmi2##name##TYPE *)SYM(lib, "fmi2" #name); \
     if (!name) { fprintf(stdout, "FAIL symbol fmi2" #name "\n"); return 1; }
     F(Instantiate) F(SetupExperiment) F(EnterInitializationMode) F(ExitInitializationMode)
-    F(SetReal) F(GetReal) F(DoStep) F(GetFMUstate) F(SetFMUstate) F(FreeFMUstate)
+    F(SetReal) F(SetInteger) F(SetString) F(GetReal) F(DoStep) F(GetFMUstate) F(SetFMUstate) F(FreeFMUstate)
     F(SerializedFMUstateSize) F(SerializeFMUstate) F(DeSerializeFMUstate) F(Terminate)
     F(FreeInstance)
     c = Instantiate("win", fmi2CoSimulation, argv[3], argv[2], &cb, fmi2False, fmi2True);
@@ -77,6 +86,8 @@ int main(int argc, char **argv) {
     CHECK(SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0));
     CHECK(EnterInitializationMode(c));
     CHECK(SetReal(c, set_vr, n_set, set_val));
+    CHECK(SetInteger(c, int_vr, n_int, int_val));
+    CHECK(SetString(c, str_vr, n_str, str_val));
     CHECK(ExitInitializationMode(c));
     half = n / 2;
     rows = malloc(sizeof(double) * (size_t)n * n_get);
