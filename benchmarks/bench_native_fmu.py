@@ -16,6 +16,18 @@ of fmi2DoStep (the smallest overhead a Python host can have).
 * instantiate     instantiate + setupExperiment + enter/exitInitializationMode (database read,
                   static equilibrium, tables), goal <= 50 ms; and instantiate alone
 
+Irregular sea with memory radiation (issue 9 item 5, ported in issue 11): JONSWAP Hs 6 cm,
+Tp = 2 pi / 4.5 s, 150 components, radiation_model = 'memory', quasi_nonlinear, Fn 0.226,
+max_step_fraction 0.15 (the case of benchmarks/bench_irregular.py), communication step = one
+internal RK4 step (4 stages + the outputs):
+
+* sea doStep      at t = 10 and at t = 1000 peak periods (the native FMU simulated there for
+                  real, doSteps of 50 s), goal <= 150 us; the pythonfmu FMU at t = 10 Tp and the
+                  Python SeaSimulator.step (no FMU layer) at 10 and 1000 Tp (its clock moved
+                  by get_state/set_state as in bench_irregular.py) side by side
+* sea speed change  setReal(forward_speed) + doStep alternating minus doStep: the excitation
+                  tables of the 150 components re-prepared in C
+
 Every figure is the median over ``--runs`` interleaved runs of the CPU time of this process
 (``time.process_time``: independent of other load on the machine); ratios pythonfmu / native
 are measured in the same run.
@@ -68,7 +80,13 @@ class Bench:
         s.instantiate(loggingOn=False)
         s.setupExperiment(startTime=0.0)
         s.enterInitializationMode()
-        s.setReal([self.vr[k] for k in self.params], list(self.params.values()))
+        for k, v in self.params.items():
+            if isinstance(v, str):
+                s.setString([self.vr[k]], [v])
+            elif isinstance(v, int):
+                s.setInteger([self.vr[k]], [v])
+            else:
+                s.setReal([self.vr[k]], [v])
         s.exitInitializationMode()
         s.t = 0.0
 
@@ -127,6 +145,7 @@ def main(argv=None):
     p.add_argument("--runs", type=int, default=7)
     p.add_argument("--steps", type=int, default=2000, help="native doSteps per run")
     p.add_argument("--database", default=None)
+    p.add_argument("--no-sea", action="store_true", help="skip the irregular-sea part")
     a = p.parse_args(argv)
 
     build = _load_build()
@@ -199,7 +218,105 @@ def main(argv=None):
     # doStep at the machine speed where the pythonfmu doStep takes the issue's 330 us
     print(f"native doStep scaled to a pythonfmu doStep of {ISSUE_PYTHONFMU_STEP * 1e6:.0f} us "
           f"(the issue's figure): {na['step'] * ISSUE_PYTHONFMU_STEP / py['step'] * 1e6:.1f} us")
+    if not a.no_sea:
+        sea_benchmark(build, database, db, U, a.runs, a.steps)
     return 0
+
+
+def sea_benchmark(build, database, db, U, runs, steps):
+    """One QNL RK4 step in an irregular sea with memory radiation, at t = 10 and 1000 Tp, and a
+    change of forward speed (module docstring)."""
+    from fmu_src.sea_simulator import SeaSimulator  # noqa: PLC0415
+    from fmu_tools import hosts  # noqa: PLC0415
+    tp = 2 * math.pi / 4.5
+    sea = {"sea_state": "jonswap", "significant_wave_height": 0.06, "peak_period": tp,
+           "wave_components": 150, "max_step_fraction": 0.15, "ramp_periods": 2.0}
+    sim = SeaSimulator(db, forward_speed=U, mode="quasi_nonlinear", **sea)
+    h = sim._hmax * (1 - 1e-6)                        # exactly one internal RK4 step
+    params = dict(sea, radiation_model="memory", forward_speed=U)
+    speeds = (U, 0.9 * U)
+    res = {k: [] for k in ("n10", "n1000", "raw10", "raw1000", "nconst", "nspeed", "p10",
+                           "pconst", "pspeed", "s10", "s1000")}
+    with tempfile.TemporaryDirectory(prefix="bench_native_sea_") as tmp:
+        tmp = Path(tmp)
+        fmus = {"python": build.build_catamaran_fmu(database, tmp / "dist"),
+                "native": build.build_native_fmu(database, tmp / "dist")}
+        b = {k: Bench(f, hosts.extract_fmu(f, tmp / k), params) for k, f in fmus.items()}
+        print(f"\nirregular sea: JONSWAP Hs 0.06 m, Tp {tp:.4g} s, 150 components, memory "
+              f"radiation ({sim._X.shape[0]} stations x {sim._X.shape[1]} states), QNL, Fn "
+              f"{FN}; doStep = one RK4 step of {h:.4g} s; {runs} runs", flush=True)
+        nat = b["native"].open("sea")
+        b["native"].init(nat)
+        while nat.t < 10 * tp:                        # t = 10 Tp
+            nat.doStep(nat.t, h)
+            nat.t += h
+        at10 = nat.getFMUstate()
+        t10 = nat.t
+        t0 = CLOCK()
+        while nat.t < 1000 * tp:                       # simulated to t = 1000 Tp
+            dt = min(50.0, 1000 * tp - nat.t) + h
+            nat.doStep(nat.t, dt)
+            nat.t += dt
+        to_1000 = CLOCK() - t0
+        at1000, t1000 = nat.getFMUstate(), nat.t
+        pyf = b["python"].open("sea_py")
+        b["python"].init(pyf)
+        while pyf.t < 10 * tp:
+            pyf.doStep(pyf.t, h)
+            pyf.t += h
+        while sim.time < 10 * tp:
+            sim.step(h)
+        s10 = sim.get_state()
+        s1000 = dict(s10, time=s10["time"] + 990 * tp)
+        n_py = max(20, steps // 40)
+        for run in range(runs):
+            for key, state, t in (("10", at10, t10), ("1000", at1000, t1000)):
+                nat.setFMUstate(state)
+                nat.t = t
+                res["n" + key].append(b["native"].do_step(nat, h, steps))
+                nat.setFMUstate(state)
+                nat.t = t
+                res["raw" + key].append(b["native"].do_step(nat, h, steps, raw=True))
+            nat.setFMUstate(at10)
+            nat.t = t10
+            res["nconst"].append(b["native"].speed_steps(nat, h, steps // 4, speeds[:1] * 2))
+            res["nspeed"].append(b["native"].speed_steps(nat, h, steps // 4, speeds))
+            res["p10"].append(b["python"].do_step(pyf, h, n_py))
+            res["pconst"].append(b["python"].speed_steps(pyf, h, n_py, speeds[:1] * 2))
+            res["pspeed"].append(b["python"].speed_steps(pyf, h, n_py, speeds))
+            for key, state in (("10", s10), ("1000", s1000)):
+                sim.set_state(state)
+                t0 = CLOCK()
+                for _ in range(n_py):
+                    sim.step(h)
+                res["s" + key].append((CLOCK() - t0) / n_py)
+            print(f"  run {run + 1}/{runs} done", flush=True)
+        for s, st in ((nat, (at10, at1000)), (pyf, ())):
+            for x in st:
+                s.freeFMUstate(x)
+            s.terminate()
+            s.freeInstance()
+    m = {k: statistics.median(v) * 1e6 for k, v in res.items()}
+    n_change = max(m["nspeed"] - m["nconst"], 0.0)
+    p_change = max(m["pspeed"] - m["pconst"], 0.0)
+    print(f"native FMU simulated from 10 Tp to 1000 Tp ({t1000 - t10:.0f} s, "
+          f"{(t1000 - t10) / h:.0f} RK4 steps) in {to_1000:.2f} s CPU")
+    print(f"\n{'':58s} {'Python':>11s} {'native':>10s} {'ratio':>7s}  goal")
+    rows = (("doStep = 1 QNL RK4 step, t = 10 Tp (fmpy; Python: pythonfmu)", m["p10"],
+             m["n10"], "<= 150 us"),
+            ("doStep = 1 QNL RK4 step, t = 1000 Tp (fmpy)", None, m["n1000"], "<= 150 us"),
+            ("  bare ctypes fmi2DoStep, t = 10 Tp", None, m["raw10"], ""),
+            ("  bare ctypes fmi2DoStep, t = 1000 Tp", None, m["raw1000"], ""),
+            ("SeaSimulator.step (Python, no FMU), t = 10 Tp", m["s10"], None, ""),
+            ("SeaSimulator.step (Python, no FMU), t = 1000 Tp", m["s1000"], None, ""),
+            ("change of forward speed, 150 components", p_change, n_change, ""))
+    for label, pv, nv, goal in rows:
+        ps = f"{pv:8.1f} us" if pv is not None else " " * 11
+        ns = f"{nv:7.2f} us" if nv is not None else " " * 10
+        ratio = f"{pv / nv:6.0f}x" if pv is not None and nv else " " * 7
+        print(f"{label:58s} {ps} {ns} {ratio}  {goal}")
+    print(f"native t = 1000 Tp / t = 10 Tp: {m['n1000'] / m['n10']:.3f}; Python SeaSimulator "
+          f"step / native doStep at 10 Tp: {m['s10'] / m['n10']:.0f}x")
 
 
 if __name__ == "__main__":

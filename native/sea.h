@@ -75,8 +75,12 @@ typedef struct {
     CatSeaState st;
     double *theta_ref, *Xre, *Xim;
     /* work */
-    double *phase0, *cs, *cq, *row, *ainf, *rho, *mm, *Vs, *work;
+    double *phase0, *cs, *cq, *work;
+    const double **lev_row;         /* per station: the memory read-out row of the stage */
+    double *lev_t;                  /* and its fraction between the two levels */
     double *Kre[4], *Kim[4], *Sre, *Sim;
+    int cs_valid;                   /* cs, cq hold the time vectors at cs_t (and cs_tref) */
+    double cs_t, cs_tref;
     void *snapshot;                 /* cat_sea_state_size bytes: rollback of a failed step */
 } CatSea;
 

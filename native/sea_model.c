@@ -136,6 +136,7 @@ static void free_speed(CatSea *s) {
 /* SeaSimulator._prepare_speed: encounter frequencies, excitation tables (excitation_tables),
  * the static lookup tables and the time step */
 static int prepare_speed(CatSea *s, char *err) {
+    s->cs_valid = 0;                                 /* the time vectors change */
     const CatDatabase *db = s->db;
     const CatWaves *sea = &s->sea;
     double U = s->st.forward_speed, g = db->g, lo, hi, wmax, flo, fhi;
@@ -270,6 +271,7 @@ static int prepare_speed(CatSea *s, char *err) {
 
 static void set_phase_reference(CatSea *s, double t_ref, const double *theta_ref) {
     int j, n = s->sea.n;
+    s->cs_valid = 0;
     s->st.t_ref = t_ref;
     if (theta_ref != s->theta_ref) memcpy(s->theta_ref, theta_ref, (size_t)n * sizeof(double));
     for (j = 0; j < n; j++) {
@@ -289,7 +291,8 @@ void cat_sea_free(CatSea *s) {
     if (s->have_hull) cat_hull_free(&s->hull);
     cat_waves_free(&s->sea);
     free(s->rad); free(s->rad_rest); free(s->pole_re); free(s->pole_im); free(s->wb);
-    free(s->theta_ref); free(s->phase0); free(s->work); free(s->snapshot);
+    free(s->theta_ref); free(s->phase0); free(s->work); free((void *)s->lev_row);
+    free(s->snapshot);
     memset(s, 0, sizeof *s);
 }
 
@@ -345,22 +348,20 @@ int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *
     nX = nx * s->ns;
     s->theta_ref = malloc((size_t)(n + 2 * nX) * sizeof(double));
     s->phase0 = malloc((size_t)2 * n * sizeof(double));
-    /* work: cs, cq (2n each), row (6n), ainf (nx), rho, mm (nx * 2 ns each), V (nx),
-     * 4 K's (2 nX each), S (2 nX), theta (n) */
-    s->work = malloc(((size_t)4 * n + 6 * n + nx + 4 * (size_t)nx * s->ns + nx
-                      + 10 * (size_t)nX + n) * sizeof(double));
-    if (!s->theta_ref || !s->phase0 || !s->work) { fail_msg(err, "out of memory"); goto fail; }
+    /* work: cs, cq (2n each), level fractions (nx), 4 K's and S (2 nX each) */
+    s->work = malloc(((size_t)4 * n + nx + 10 * (size_t)nX) * sizeof(double));
+    s->lev_row = malloc((size_t)nx * sizeof(double *));
+    if (!s->theta_ref || !s->phase0 || !s->work || !s->lev_row) {
+        fail_msg(err, "out of memory");
+        goto fail;
+    }
     s->Xre = s->theta_ref + n;
     s->Xim = s->Xre + nX;
     s->cs = s->work;
     s->cq = s->cs + 2 * n;
-    s->row = s->cq + 2 * n;
-    s->ainf = s->row + 6 * n;
-    s->rho = s->ainf + nx;
-    s->mm = s->rho + 2 * (size_t)nx * s->ns;
-    s->Vs = s->mm + 2 * (size_t)nx * s->ns;
+    s->lev_t = s->cq + 2 * n;
     for (i = 0; i < 4; i++) {
-        s->Kre[i] = s->Vs + nx + 2 * (size_t)i * nX;
+        s->Kre[i] = s->lev_t + nx + 2 * (size_t)i * nX;
         s->Kim[i] = s->Kre[i] + nX;
     }
     s->Sre = s->Kre[3] + 2 * (size_t)nX;
@@ -412,6 +413,7 @@ int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
 int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
     int n = s->sea.n, j;
     if (s->p.sea_state != CAT_SEA_REGULAR) return 0;
+    s->cs_valid = 0;
     s->st.wave_amplitude = amplitude;
     for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
     for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
@@ -437,6 +439,10 @@ int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
 static double time_vectors(CatSea *s, double t) {
     int n = s->sea.n, j;
     double R = sea_ramp(s, t), dt = t - s->st.t_ref;
+    if (s->cs_valid && t == s->cs_t && s->st.t_ref == s->cs_tref) return R;  /* RK4 stages 2, 3 */
+    s->cs_valid = 1;
+    s->cs_t = t;
+    s->cs_tref = s->st.t_ref;
     for (j = 0; j < n; j++) {
         double c0 = cos(s->we[j] * dt + s->phase0[j]);
         double c1 = cos(s->we[j] * dt + s->phase0[n + j]);
@@ -451,12 +457,71 @@ static double time_vectors(CatSea *s, double t) {
     return R;
 }
 
-static double dot(const double *a, const double *b, int n) {
-    double r = 0.0;
+static double dot(const double *a, const double *b, int n) {   /* four partial sums */
+    double r0 = 0.0, r1 = 0.0, r2 = 0.0, r3 = 0.0;
     int i;
-    for (i = 0; i < n; i++) r += a[i] * b[i];
-    return r;
+    for (i = 0; i + 3 < n; i += 4) {
+        r0 += a[i] * b[i]; r1 += a[i + 1] * b[i + 1];
+        r2 += a[i + 2] * b[i + 2]; r3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < n; i++) r0 += a[i] * b[i];
+    return (r0 + r1) + (r2 + r3);
 }
+
+/* one station's exciting-force densities (irregular_excitation.exciting_forces before the
+ * quadrature): the table row at level fraction t (G + t G1) dotted with the time vectors:
+ * o[0] = FK . cs, o[1] = h . cs, o[2] = h . cq, o[3] = (i k m_FK) . cs; fused (the row is never
+ * stored), partial sums in SSE2 lanes on x86-64 (the hot loop of the kernel: 14 flops per
+ * component and station), plain C elsewhere */
+#if defined(__SSE2__)
+#include <emmintrin.h>
+static void station_forces(const double *G, const double *G1, double t, const double *cs,
+                           const double *cq, int n2, int complete, double o[4]) {
+    const double *Gd = G + n2, *G1d = G1 + n2, *Gm = G + 2 * n2, *G1m = G1 + 2 * n2;
+    __m128d tt = _mm_set1_pd(t), f = _mm_setzero_pd(), d = f, q = f, m = f;
+    double r[2];
+    int j;
+    for (j = 0; j < n2; j += 2) {                 /* n2 = 2 n is even */
+        __m128d c = _mm_loadu_pd(cs + j);
+        __m128d a = _mm_add_pd(_mm_loadu_pd(G + j), _mm_mul_pd(tt, _mm_loadu_pd(G1 + j)));
+        __m128d b = _mm_add_pd(_mm_loadu_pd(Gd + j), _mm_mul_pd(tt, _mm_loadu_pd(G1d + j)));
+        f = _mm_add_pd(f, _mm_mul_pd(a, c));
+        d = _mm_add_pd(d, _mm_mul_pd(b, c));
+        q = _mm_add_pd(q, _mm_mul_pd(b, _mm_loadu_pd(cq + j)));
+    }
+    if (complete)
+        for (j = 0; j < n2; j += 2) {
+            __m128d a = _mm_add_pd(_mm_loadu_pd(Gm + j), _mm_mul_pd(tt, _mm_loadu_pd(G1m + j)));
+            m = _mm_add_pd(m, _mm_mul_pd(a, _mm_loadu_pd(cs + j)));
+        }
+    _mm_storeu_pd(r, f); o[0] = r[0] + r[1];
+    _mm_storeu_pd(r, d); o[1] = r[0] + r[1];
+    _mm_storeu_pd(r, q); o[2] = r[0] + r[1];
+    _mm_storeu_pd(r, m); o[3] = r[0] + r[1];
+}
+#else
+static void station_forces(const double *G, const double *G1, double t, const double *cs,
+                           const double *cq, int n2, int complete, double o[4]) {
+    const double *Gd = G + n2, *G1d = G1 + n2;
+    double f0 = 0, f1 = 0, d0 = 0, d1 = 0, q0 = 0, q1 = 0, m0 = 0, m1 = 0;
+    int j;
+    for (j = 0; j < n2; j += 2) {                 /* n2 = 2 n is even */
+        double a0 = G[j] + t * G1[j], a1 = G[j + 1] + t * G1[j + 1];
+        double b0 = Gd[j] + t * G1d[j], b1 = Gd[j + 1] + t * G1d[j + 1];
+        f0 += a0 * cs[j]; f1 += a1 * cs[j + 1];
+        d0 += b0 * cs[j]; d1 += b1 * cs[j + 1];
+        q0 += b0 * cq[j]; q1 += b1 * cq[j + 1];
+    }
+    if (complete) {
+        const double *Gm = G + 2 * n2, *G1m = G1 + 2 * n2;
+        for (j = 0; j < n2; j += 2) {
+            m0 += (Gm[j] + t * G1m[j]) * cs[j];
+            m1 += (Gm[j + 1] + t * G1m[j + 1]) * cs[j + 1];
+        }
+    }
+    o[0] = f0 + f1; o[1] = d0 + d1; o[2] = q0 + q1; o[3] = m0 + m1;
+}
+#endif
 
 typedef struct {
     double a3, a5, f3k, f3d, f5k, f5d, h3, h5, rad3, rad5, A0, A1, A2, ncl, ncs, R;
@@ -489,18 +554,18 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
         int nl = s->nlev;
         double top = s->hull.levels[nl - 1];
         for (i = 0; i < nx; i++) {
-            const double *Ec = s->Ec + (size_t)i * n, *Es = s->Es + (size_t)i * n, *G, *G1;
+            const double *Ec = s->Ec + (size_t)i * n, *Es = s->Es + (size_t)i * n, *G;
             double zeta = dot(Ec, cs, n) + dot(Es, cs + n, n), d, tt, pfk, pd, pq, w = wb[i];
+            double of[4];
             int j;
             d = s->hull.d_rest[i] + zeta - (y3 - x[i] * y5);
             ncl += (d < 0.0) || (d > top);
             level_index(s, d, &j, &tt);
             G = s->wave + ((size_t)i * nl + j) * 2 * L;
-            G1 = G + L;
-            for (c = 0; c < L; c++) s->row[c] = G[c] + tt * G1[c];
-            pfk = dot(s->row, cs, n2);
-            pd = dot(s->row + n2, cs, n2);
-            pq = dot(s->row + n2, cq, n2);
+            station_forces(G, G + L, tt, cs, cq, n2, L > 2 * n2, of);
+            pfk = of[0];
+            pd = of[1];
+            pq = of[2];
             sfk += w * pfk; sfk_x += w * x[i] * pfk;
             sd += w * pd; sd_x += w * x[i] * pd;
             sq += w * pq;
@@ -508,16 +573,9 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
                 double e = i == 0 ? -1.0 : 1.0;
                 sq_e += e * pq; sq_ex += e * x[i] * pq;
             }
-            if (L > 2 * n2) sm += w * dot(s->row + 2 * n2, cs, n2);
-            {   /* memory read-out at the instantaneous draught */
-                const double *r = s->rad + ((size_t)i * nl + j) * 2 * nr2;
-                double *dst = s->rho + (size_t)i * 2 * ns, *dm = s->mm + (size_t)i * 2 * ns;
-                s->ainf[i] = r[0] + tt * r[nr2];
-                for (c = 0; c < 2 * ns; c++) {
-                    dst[c] = r[2 + c] + tt * r[nr2 + 2 + c];
-                    dm[c] = r[2 + 2 * ns + c] + tt * r[nr2 + 2 + 2 * ns + c];
-                }
-            }
+            sm += w * of[3];
+            s->lev_row[i] = s->rad + ((size_t)i * nl + j) * 2 * nr2;  /* memory read-out row */
+            s->lev_t[i] = tt;
         }
         f3k = sfk;
         f3d = sd + sq_e;
@@ -531,20 +589,27 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     for (i = 0; i < nx; i++) {     /* memory: X' = p X + V, mu = Re sum m X, r = Re sum rho X */
         const double *pr = s->pole_re + (size_t)i * ns, *pi = s->pole_im + (size_t)i * ns;
         const double *xr = Xre + (size_t)i * ns, *xi = Xim + (size_t)i * ns;
-        const double *rho, *mm;
-        double ainf, V = v3 - x[i] * v5 + U * y5, mu = 0.0, r = 0.0, P, w = wb[i];
-        if (s->p.mode == CAT_LINEAR) {
-            const double *q = s->rad_rest + (size_t)i * nr2;
-            ainf = q[0]; rho = q + 2; mm = q + 2 + 2 * ns;
-        } else {
-            ainf = s->ainf[i]; rho = s->rho + (size_t)i * 2 * ns; mm = s->mm + (size_t)i * 2 * ns;
-        }
+        /* the read-out (a_inf, rho, m) at level fraction t: value q + t slope (QNL) or the
+         * at-rest values (linear); mu and r summed from both parts: no row is stored */
+        int linear = s->p.mode == CAT_LINEAR;
+        const double *q = linear ? s->rad_rest + (size_t)i * nr2 : s->lev_row[i];
+        const double *qs = linear ? q : q + nr2, *rho = q + 2, *mm = q + 2 + 2 * ns;
+        const double *drho = qs + 2, *dmm = qs + 2 + 2 * ns;
+        double t = linear ? 0.0 : s->lev_t[i];
+        double ainf = linear ? q[0] : q[0] + t * qs[0];
+        double V = v3 - x[i] * v5 + U * y5, mu0 = 0, mu1 = 0, r0 = 0, r1 = 0, mu, r, P;
+        double w = wb[i];
         for (c = 0; c < ns; c++) {
-            Kre[i * ns + c] = pr[c] * xr[c] - pi[c] * xi[c] + V;
-            Kim[i * ns + c] = pr[c] * xi[c] + pi[c] * xr[c];
-            mu += mm[2 * c] * xr[c] - mm[2 * c + 1] * xi[c];
-            r += rho[2 * c] * xr[c] - rho[2 * c + 1] * xi[c];
+            double a = xr[c], b = xi[c];
+            Kre[i * ns + c] = pr[c] * a - pi[c] * b + V;
+            Kim[i * ns + c] = pr[c] * b + pi[c] * a;
+            mu0 += mm[2 * c] * a - mm[2 * c + 1] * b;
+            r0 += rho[2 * c] * a - rho[2 * c + 1] * b;
+            mu1 += dmm[2 * c] * a - dmm[2 * c + 1] * b;
+            r1 += drho[2 * c] * a - drho[2 * c + 1] * b;
         }
+        mu = linear ? mu0 : mu0 + t * mu1;
+        r = linear ? r0 : r0 + t * r1;
         P = ainf * V + mu;
         A0 += w * ainf; A1 += w * x[i] * ainf; A2 += s->wxx[i] * ainf;
         wr += w * r; wxr += w * x[i] * r;
