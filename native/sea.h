@@ -68,8 +68,10 @@ typedef struct {
     /* per forward speed (_prepare_speed) */
     int L;                          /* row length 4 n or 6 n */
     double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
-    double *wave;                   /* (n_x * n_lv, 2 L) rows, value then slope */
+    double *wave;                   /* (n_x * n_lv, L) rows (excitation_tables) */
     double *Y_rest;                 /* (4, L) */
+    int *axis_index;                /* per component: wavenumber j0, j1, omega i0, i1 */
+    double *axis_weight;            /* per component: tk, tw */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, C[4];
     /* state */
     CatSeaState st;

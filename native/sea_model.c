@@ -128,7 +128,8 @@ static int radiation_tables(CatSea *s, char *err) {
 
 /* ------------------------------------------------------------------ per forward speed */
 static void free_speed(CatSea *s) {
-    free(s->k); free(s->wave); free(s->Y_rest);
+    free(s->k); free(s->wave); free(s->Y_rest); free(s->axis_index); free(s->axis_weight);
+    s->axis_index = NULL; s->axis_weight = NULL;
     s->k = s->we = s->amp2 = s->uq = s->Ec = s->Es = s->wave = s->Y_rest = NULL;
     if (s->have_stat) { cat_tables_free(&s->stat); s->have_stat = 0; }
 }
@@ -144,7 +145,6 @@ static int prepare_speed(CatSea *s, char *err) {
     int nl = s->nlev, pz = s->hull.prepended_zero, complete = s->p.froude_krylov_form == CAT_FK_COMPLETE;
     int i, j, c, bad = 0, first = -1, L;
     double *rows;
-    free_speed(s);
     cat_wave_frequency_range(db, U, &lo, &hi);
     for (j = 0; j < n; j++)
         if (sea->frequency[j] < lo * (1 - 1e-9) || sea->frequency[j] > hi * (1 + 1e-9)) {
@@ -161,10 +161,18 @@ static int prepare_speed(CatSea *s, char *err) {
         return -1;
     }
     L = s->L = (complete ? 6 : 4) * n;
-    s->k = malloc((size_t)n * (6 + 2 * nx) * sizeof(double));
-    s->wave = calloc((size_t)nx * nl * 2 * L, sizeof(double));
-    s->Y_rest = calloc(4 * (size_t)L, sizeof(double));
-    if (!s->k || !s->wave || !s->Y_rest) { fail_msg(err, "out of memory"); return -1; }
+    if (!s->k) {           /* once per instance: a speed change rewrites the same tables */
+        s->k = malloc((size_t)n * (6 + 2 * nx) * sizeof(double));
+        s->wave = calloc((size_t)nx * nl * L, sizeof(double));       /* the dry level: 0 */
+        s->Y_rest = malloc(4 * (size_t)L * sizeof(double));
+        s->axis_index = malloc(4 * (size_t)n * sizeof(int));
+        s->axis_weight = malloc(2 * (size_t)n * sizeof(double));
+        if (!s->k || !s->wave || !s->Y_rest || !s->axis_index || !s->axis_weight) {
+            fail_msg(err, "out of memory");
+            return -1;
+        }
+    }
+    memset(s->Y_rest, 0, 4 * (size_t)L * sizeof(double));
     s->we = s->k + n;
     s->amp2 = s->we + n;                    /* 2 n */
     s->uq = s->amp2 + 2 * n;                /* 2 n */
@@ -189,56 +197,59 @@ static int prepare_speed(CatSea *s, char *err) {
     /* excitation_tables: rows (station, level) of Re, Im of f_FK e^{-ikx}, h = f_D e^{-ikx} and
      * (complete) i k m_FK e^{-ikx}; the d = 0 level zero (HullModel._pad) */
     rows = s->wave;
-    for (j = 0; j < n; j++) {
-        int j0, j1, i0, i1;
-        double tk, tw;
-        axis_weights(db->wavenumber, nk, s->k[j], &j0, &j1, &tk);
-        axis_weights(db->omega, no, s->we[j], &i0, &i1, &tw);
-        for (i = 0; i < nx; i++) {
-            double ph_c = s->Ec[(size_t)i * n + j], ph_s = s->Es[(size_t)i * n + j];
+    {   /* interpolation weights of every component along the wavenumber and omega axes */
+        int *ix = s->axis_index;
+        double *tx = s->axis_weight;
+        for (j = 0; j < n; j++) {
+            axis_weights(db->wavenumber, nk, s->k[j], &ix[4 * j], &ix[4 * j + 1], &tx[2 * j]);
+            axis_weights(db->omega, no, s->we[j], &ix[4 * j + 2], &ix[4 * j + 3], &tx[2 * j + 1]);
+        }
+        for (i = 0; i < nx; i++)               /* row by row: contiguous writes */
             for (c = 0; c < nd; c++) {
                 int lv = c + pz;
-                double *r = rows + ((size_t)i * nl + lv) * 2 * L;
+                double *r = rows + ((size_t)i * nl + lv) * L;
                 size_t q = (size_t)i * nd + c;
-                double fk = db->froude_krylov[q * nk + j0] * (1 - tk)
-                            + db->froude_krylov[q * nk + j1] * tk;
-                const double *Dr = db->diffraction_re, *Di = db->diffraction_im;
-                size_t a00 = (q * no + i0) * nk + j0, a01 = (q * no + i0) * nk + j1;
-                size_t a10 = (q * no + i1) * nk + j0, a11 = (q * no + i1) * nk + j1;
-                double fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01])
-                            + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
-                double fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01])
-                            + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
-                if (lv == 0) fk = fr = fi = 0.0;
-                r[j] = fk * ph_c;                          /* f_FK e^{-ikx} */
-                r[n + j] = fk * ph_s;
-                r[2 * n + j] = fr * ph_c - fi * ph_s;      /* h = f_D e^{-ikx} */
-                r[3 * n + j] = fr * ph_s + fi * ph_c;
-                if (complete) {                            /* i k m_FK e^{-ikx} */
-                    double fkm = db->froude_krylov_moment[q * nk + j0] * (1 - tk)
-                                 + db->froude_krylov_moment[q * nk + j1] * tk;
-                    double km = s->k[j] * (lv == 0 ? 0.0 : fkm);
-                    r[4 * n + j] = -(km * ph_s);
-                    r[5 * n + j] = km * ph_c;
+                const double *FK = db->froude_krylov + q * nk;
+                const double *FM = db->froude_krylov_moment + q * nk;
+                const double *Dr = db->diffraction_re + q * no * nk;
+                const double *Di = db->diffraction_im + q * no * nk;
+                for (j = 0; j < n; j++) {
+                    int j0 = ix[4 * j], j1 = ix[4 * j + 1], i0 = ix[4 * j + 2];
+                    int i1 = ix[4 * j + 3];
+                    double tk = tx[2 * j], tw = tx[2 * j + 1];
+                    double ph_c = s->Ec[(size_t)i * n + j], ph_s = s->Es[(size_t)i * n + j];
+                    double fk = FK[j0] * (1 - tk) + FK[j1] * tk;
+                    size_t a00 = (size_t)i0 * nk + j0, a01 = (size_t)i0 * nk + j1;
+                    size_t a10 = (size_t)i1 * nk + j0, a11 = (size_t)i1 * nk + j1;
+                    double fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01])
+                                + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
+                    double fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01])
+                                + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
+                    if (lv == 0) fk = fr = fi = 0.0;
+                    r[j] = fk * ph_c;                          /* f_FK e^{-ikx} */
+                    r[n + j] = fk * ph_s;
+                    r[2 * n + j] = fr * ph_c - fi * ph_s;      /* h = f_D e^{-ikx} */
+                    r[3 * n + j] = fr * ph_s + fi * ph_c;
+                    if (complete) {                            /* i k m_FK e^{-ikx} */
+                        double fkm = FM[j0] * (1 - tk) + FM[j1] * tk;
+                        double km = s->k[j] * (lv == 0 ? 0.0 : fkm);
+                        r[4 * n + j] = -(km * ph_s);
+                        r[5 * n + j] = km * ph_c;
+                    }
                 }
             }
-        }
     }
-    for (i = 0; i < nx; i++)                            /* slopes to the next level */
-        for (c = 0; c < nl - 1; c++) {
-            double *r = rows + ((size_t)i * nl + c) * 2 * L, *r1 = r + 2 * L;
-            for (j = 0; j < L; j++) r[L + j] = r1[j] - r[j];
-        }
     for (i = 0; i < nx; i++) {                          /* Y_rest = wb @ rows(d_rest) */
         int jj;
         double t;
         const double *r;
         level_index(s, s->hull.d_rest[i], &jj, &t);
-        r = rows + ((size_t)i * nl + jj) * 2 * L;
+        r = rows + ((size_t)i * nl + jj) * L;           /* the next level's row: r + L */
         for (c = 0; c < 4; c++) {
             double wv = s->wb[c * nx + i];
             if (wv == 0.0) continue;
-            for (j = 0; j < L; j++) s->Y_rest[(size_t)c * L + j] += wv * (r[j] + t * r[L + j]);
+            for (j = 0; j < L; j++)
+                s->Y_rest[(size_t)c * L + j] += wv * (r[j] + t * (r[L + j] - r[j]));
         }
     }
     {   /* the peak: the component nearest the spectral peak frequency */
@@ -250,7 +261,10 @@ static int prepare_speed(CatSea *s, char *err) {
         s->k_peak = pow(sea->peak_frequency, 2.0) / g;
     }
     cat_wave_frequency_range(db, U, &flo, &fhi);
-    if (cat_tables_alloc(&s->stat, &s->hull) != 0) { fail_msg(err, "out of memory"); return -1; }
+    if (!s->have_stat && cat_tables_alloc(&s->stat, &s->hull) != 0) {
+        fail_msg(err, "out of memory");
+        return -1;
+    }
     s->have_stat = 1;
     if (cat_prepare(&s->hull, 0.5 * (flo + fhi), U, &s->stat, err) != 0) return -1;
     s->h3_rest = s->stat.y_rest[Y_H3];
@@ -470,7 +484,8 @@ static double dot(const double *a, const double *b, int n) {   /* four partial s
 
 /* one station's exciting-force densities (irregular_excitation.exciting_forces before the
  * quadrature): the table row at level fraction t (G + t G1) dotted with the time vectors:
- * o[0] = FK . cs, o[1] = h . cs, o[2] = h . cq, o[3] = (i k m_FK) . cs; fused (the row is never
+ * o[0] = FK . cs, o[1] = h . cs, o[2] = h . cq, o[3] = (i k m_FK) . cs, with G1 the next
+ * level's row (slope G1 - G: the Python table's slope, to the bit); fused (the row is never
  * stored), partial sums in SSE2 lanes on x86-64 (the hot loop of the kernel: 14 flops per
  * component and station), plain C elsewhere */
 #if defined(__SSE2__)
@@ -482,16 +497,17 @@ static void station_forces(const double *G, const double *G1, double t, const do
     double r[2];
     int j;
     for (j = 0; j < n2; j += 2) {                 /* n2 = 2 n is even */
-        __m128d c = _mm_loadu_pd(cs + j);
-        __m128d a = _mm_add_pd(_mm_loadu_pd(G + j), _mm_mul_pd(tt, _mm_loadu_pd(G1 + j)));
-        __m128d b = _mm_add_pd(_mm_loadu_pd(Gd + j), _mm_mul_pd(tt, _mm_loadu_pd(G1d + j)));
+        __m128d c = _mm_loadu_pd(cs + j), g = _mm_loadu_pd(G + j), h = _mm_loadu_pd(Gd + j);
+        __m128d a = _mm_add_pd(g, _mm_mul_pd(tt, _mm_sub_pd(_mm_loadu_pd(G1 + j), g)));
+        __m128d b = _mm_add_pd(h, _mm_mul_pd(tt, _mm_sub_pd(_mm_loadu_pd(G1d + j), h)));
         f = _mm_add_pd(f, _mm_mul_pd(a, c));
         d = _mm_add_pd(d, _mm_mul_pd(b, c));
         q = _mm_add_pd(q, _mm_mul_pd(b, _mm_loadu_pd(cq + j)));
     }
     if (complete)
         for (j = 0; j < n2; j += 2) {
-            __m128d a = _mm_add_pd(_mm_loadu_pd(Gm + j), _mm_mul_pd(tt, _mm_loadu_pd(G1m + j)));
+            __m128d g = _mm_loadu_pd(Gm + j);
+            __m128d a = _mm_add_pd(g, _mm_mul_pd(tt, _mm_sub_pd(_mm_loadu_pd(G1m + j), g)));
             m = _mm_add_pd(m, _mm_mul_pd(a, _mm_loadu_pd(cs + j)));
         }
     _mm_storeu_pd(r, f); o[0] = r[0] + r[1];
@@ -506,8 +522,8 @@ static void station_forces(const double *G, const double *G1, double t, const do
     double f0 = 0, f1 = 0, d0 = 0, d1 = 0, q0 = 0, q1 = 0, m0 = 0, m1 = 0;
     int j;
     for (j = 0; j < n2; j += 2) {                 /* n2 = 2 n is even */
-        double a0 = G[j] + t * G1[j], a1 = G[j + 1] + t * G1[j + 1];
-        double b0 = Gd[j] + t * G1d[j], b1 = Gd[j + 1] + t * G1d[j + 1];
+        double a0 = G[j] + t * (G1[j] - G[j]), a1 = G[j + 1] + t * (G1[j + 1] - G[j + 1]);
+        double b0 = Gd[j] + t * (G1d[j] - Gd[j]), b1 = Gd[j + 1] + t * (G1d[j + 1] - Gd[j + 1]);
         f0 += a0 * cs[j]; f1 += a1 * cs[j + 1];
         d0 += b0 * cs[j]; d1 += b1 * cs[j + 1];
         q0 += b0 * cq[j]; q1 += b1 * cq[j + 1];
@@ -515,8 +531,8 @@ static void station_forces(const double *G, const double *G1, double t, const do
     if (complete) {
         const double *Gm = G + 2 * n2, *G1m = G1 + 2 * n2;
         for (j = 0; j < n2; j += 2) {
-            m0 += (Gm[j] + t * G1m[j]) * cs[j];
-            m1 += (Gm[j + 1] + t * G1m[j + 1]) * cs[j + 1];
+            m0 += (Gm[j] + t * (G1m[j] - Gm[j])) * cs[j];
+            m1 += (Gm[j + 1] + t * (G1m[j + 1] - Gm[j + 1])) * cs[j + 1];
         }
     }
     o[0] = f0 + f1; o[1] = d0 + d1; o[2] = q0 + q1; o[3] = m0 + m1;
@@ -561,7 +577,7 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
             d = s->hull.d_rest[i] + zeta - (y3 - x[i] * y5);
             ncl += (d < 0.0) || (d > top);
             level_index(s, d, &j, &tt);
-            G = s->wave + ((size_t)i * nl + j) * 2 * L;
+            G = s->wave + ((size_t)i * nl + j) * L;
             station_forces(G, G + L, tt, cs, cq, n2, L > 2 * n2, of);
             pfk = of[0];
             pd = of[1];
