@@ -488,7 +488,7 @@ static double dot(const double *a, const double *b, int n) {   /* four partial s
  * level's row (slope G1 - G: the Python table's slope, to the bit); fused (the row is never
  * stored), partial sums in SSE2 lanes on x86-64 (the hot loop of the kernel: 14 flops per
  * component and station), plain C elsewhere */
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(CAT_NO_SIMD)     /* CAT_NO_SIMD: the portable loop (tested) */
 #include <emmintrin.h>
 static void station_forces(const double *G, const double *G1, double t, const double *cs,
                            const double *cq, int n2, int complete, double o[4]) {

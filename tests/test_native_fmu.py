@@ -1177,10 +1177,10 @@ def test_sea_kernel_components_and_rng_equal_numpy(database, work):
     assert worst <= 1e-15
 
 
-def _sea_driver(work):
-    exe = work / "sea_driver"
+def _sea_driver(work, *flags):
+    exe = work / ("sea_driver" + "".join(f.replace("-", "_") for f in flags))
     if not exe.exists():
-        subprocess.run(["gcc", "-std=c99", "-O2", "-I", str(ROOT / "native"),
+        subprocess.run(["gcc", "-std=c99", "-O2", *flags, "-I", str(ROOT / "native"),
                         str(ROOT / "tests" / "native_sea_driver.c")]
                        + [str(ROOT / "native" / f) for f in ("sea_model.c", "sea_state.c",
                                                               "pcg64.c", "model.c", "validity.c",
@@ -1209,3 +1209,40 @@ def test_pcg64_stream_equals_numpy_default_rng(work):
                              check=True).stdout
         got = np.array([float(v) for v in out.split()])
         assert np.array_equal(got, np.random.default_rng(seed).random(2000)), seed
+
+
+@pytest.mark.parametrize("simd", ["sse2", "portable"])
+def test_sea_kernel_equals_python_sea_simulator(database, work, speed, simd):
+    """The sea kernel alone (tests/native_sea_driver.c, no FMI layer) against the Python
+    SeaSimulator, every output after each of 80 steps of 0.01 s: JONSWAP quasi-non-linear at
+    Fn 0.226 with the speed halved at step 40, Pierson-Moskowitz linear at Fn 0; with the SSE2
+    station loop and with the portable C loop (-DCAT_NO_SIMD, what non-x86 targets compile)."""
+    from fmu_src.database import load_database  # noqa: PLC0415
+    from fmu_src.model import OUTPUT_NAMES  # noqa: PLC0415
+    from fmu_src.sea_simulator import SeaSimulator  # noqa: PLC0415
+    db = load_database(database)
+    res = work / "sea_db.bin"
+    native.write_database_resource(db, res)
+    exe = _sea_driver(work, *([] if simd == "sse2" else ["-DCAT_NO_SIMD"]))
+    for sea, mode, U, change in (("jonswap", 1, speed, 40), ("pierson_moskowitz", 0, 0.0, -1)):
+        args = [str(exe), str(res), str(("regular", "jonswap", "pierson_moskowitz").index(sea)),
+                str(mode), "0.03", "5.0", "0.08", "1.4", "3.3", "5", "150", "-", repr(U), "80",
+                "0.01"] + ([str(change), repr(0.5 * U)] if change >= 0 else [])
+        out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
+        got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
+        sim = SeaSimulator(db, sea_state=sea, significant_wave_height=0.08, peak_period=1.4,
+                           wave_seed=5, forward_speed=U, max_step_fraction=0.02,
+                           mode=("linear", "quasi_nonlinear")[mode])
+        ref = []
+        for k in range(80):
+            if k == change:
+                sim.set_forward_speed(0.5 * U)
+            sim.step(0.01)
+            o = sim.outputs()
+            ref.append([o[name] for name in OUTPUT_NAMES])
+        ref = np.array(ref)
+        diff = np.max(np.abs(got - ref), axis=0)
+        err = np.where(diff == 0, 0.0, diff / np.maximum(np.max(np.abs(ref), axis=0), 1e-300))
+        print(f"\nsea kernel ({simd}) vs SeaSimulator, {sea}: {err.max():.3g} "
+              f"({OUTPUT_NAMES[int(np.argmax(err))]})")
+        assert err.max() <= RTOL
