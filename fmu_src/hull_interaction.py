@@ -58,10 +58,16 @@ def interaction_weight(x, x_bow, gap, forward_speed, omega_e, g):  # 2.5D arriva
 
 def blend_interaction(form, twin, isolated, weight):
     """Per-station coefficient arrays (stations first) for ``form``: twin, isolated, or
-    w twin + (1 - w) isolated."""
+    w twin + (1 - w) isolated.  ``weight`` (n_x,), or (n_x, n) per station and frequency of the
+    2D problem, applied along the first and the LAST axis of the arrays (the memory model's
+    omega axis or wave components)."""
     if form == "full":
         return twin
     if form == "none":
         return isolated
-    w = np.asarray(weight).reshape((-1,) + (1,) * (np.ndim(twin) - 1))
+    w = np.asarray(weight)
+    if w.ndim == 2:
+        w = w.reshape(w.shape[:1] + (1,) * (np.ndim(twin) - 2) + w.shape[1:])
+    else:
+        w = w.reshape((-1,) + (1,) * (np.ndim(twin) - 1))
     return w * twin + (1.0 - w) * isolated

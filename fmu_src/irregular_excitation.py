@@ -22,7 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["axis_weights", "excitation_tables", "station_weight_rows", "exciting_forces"]
+__all__ = ["axis_weights", "along_omega", "along_omega_wavenumber", "excitation_tables",
+           "station_weight_rows", "exciting_forces"]
 
 
 def axis_weights(axis, values):
@@ -37,20 +38,36 @@ def axis_weights(axis, values):
     return i, i + 1, (v - axis[i]) / (axis[i + 1] - axis[i])
 
 
-def excitation_tables(db, pad, x, k, omega_e, froude_krylov_form="complete"):
+def along_omega(v, omega_axis, omega):
+    """(n_x, n_d, n_omega) database array at the frequencies ``omega`` (n,): (n_x, n_d, n),
+    linear along the omega axis (clamped)."""
+    i0, i1, tw = axis_weights(omega_axis, omega)
+    return v[:, :, i0] * (1 - tw) + v[:, :, i1] * tw
+
+
+def along_omega_wavenumber(db, v, omega, k):
+    """(n_x, n_d, n_omega, n_k) database array (the diffraction) at the pairs (omega_j, k_j):
+    (n_x, n_d, n), bilinear (clamped)."""
+    j0, j1, tk = axis_weights(db.wavenumber, k)
+    i0, i1, tw = axis_weights(db.omega, omega)
+    return ((1 - tw) * ((1 - tk) * v[:, :, i0, j0] + tk * v[:, :, i0, j1])
+            + tw * ((1 - tk) * v[:, :, i1, j0] + tk * v[:, :, i1, j1]))
+
+
+def excitation_tables(db, pad, x, k, omega_e, froude_krylov_form="complete", diffraction=None):
     """Per-(station, draught level) rows (n_x, n_lev, 4 n or 6 n): Re, Im of f_FK e^{-ikx}, then
     Re, Im of h = f_D e^{-ikx}, for the n components (k, omega_e) -- interpolated along the
     database's wavenumber and omega axes, ``pad`` adds the dry level d = 0 (HullModel._pad);
     with ``froude_krylov_form = "complete"`` also Re, Im of i k m_FK e^{-ikx}, the pitch moment
-    of the horizontal Froude-Krylov force (model.horizontal_froude_krylov_moment)."""
+    of the horizontal Froude-Krylov force (model.horizontal_froude_krylov_moment).
+    ``diffraction`` (n_x, n_d, n) complex: the sectional f_D of every component in the chosen
+    forms (fmu_src.sea_options.component_diffraction); default the database's twin-section
+    f_D(omega_e_j, k_j) (eq. 20)."""
     k = np.asarray(k, float)
     we = np.asarray(omega_e, float)
     j0, j1, tk = axis_weights(db.wavenumber, k)
-    i0, i1, tw = axis_weights(db.omega, we)
     fk = db.froude_krylov[:, :, j0] * (1 - tk) + db.froude_krylov[:, :, j1] * tk
-    D = db.diffraction
-    fd = ((1 - tw) * ((1 - tk) * D[:, :, i0, j0] + tk * D[:, :, i0, j1])
-          + tw * ((1 - tk) * D[:, :, i1, j0] + tk * D[:, :, i1, j1]))
+    fd = along_omega_wavenumber(db, db.diffraction, we, k) if diffraction is None else diffraction
     ph = np.exp(-1j * np.outer(x, k))[:, None, :]            # e^{-i k x}, (n_x, 1, n)
     gfk = pad(fk) * ph
     gd = pad(fd) * ph

@@ -155,16 +155,17 @@ class RadiationFit:
         return np.concatenate((self.poles, np.zeros((self.poles.shape[0], 1))), axis=1)
 
 
-def fit_database(db, levels, pad) -> RadiationFit:
+def fit_database(db, levels, pad, added_mass=None, radiation_damping=None) -> RadiationFit:
     """Fit every station and draught of ``db`` (a SectionDatabase) on the draught ``levels``;
-    ``pad`` maps a (n_x, n_draught, ...) array to the levels (HullModel._pad).  The non-negative
-    least squares leave most candidate kernels at weight 0; each station keeps the ones any of
-    its draughts uses."""
+    ``pad`` maps a (n_x, n_draught, ...) array to the levels (HullModel._pad).  ``added_mass``,
+    ``radiation_damping`` (n_x, n_draught, n_omega): the coefficients to fit (default the
+    database's twin-section a33, b33).  The non-negative least squares leave most candidate
+    kernels at weight 0; each station keeps the ones any of its draughts uses."""
     import time
     t0 = time.perf_counter()
     w = np.asarray(db.omega, dtype=float)
-    a = pad(db.added_mass)
-    b = pad(db.radiation_damping)
+    a = pad(db.added_mass if added_mass is None else added_mass)
+    b = pad(db.radiation_damping if radiation_damping is None else radiation_damping)
     n_x, n_lev, n_w = a.shape
     cand = basis_poles(float(w[-1]))
     Wf = np.zeros((n_x, n_lev, cand.size))

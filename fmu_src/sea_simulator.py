@@ -29,11 +29,21 @@ import weakref
 import numpy as np
 
 from .database import SectionDatabase, load_database
+from .excitation import EXCITATION_FORMS
+from .hull_interaction import HULL_INTERACTION
 from .irregular_excitation import excitation_tables, exciting_forces, station_weight_rows
 from .memory_radiation import fit_database, memory_momentum_rates
 from .model import (MODES, OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError, Simulator,
-                    _check_finite, lookup, ramp_factor, wave_frequency_range, forward_speed_range)
+                    _check_choice, _check_finite, lookup, ramp_factor, wave_frequency_range,
+                    forward_speed_range)
+from .radiation_speed import RADIATION_SPEED_TERMS
+from .sea_options import (GERRITSMA_BEUKELMAN_REASON, MEMORY_RADIATION_SPEED_TERMS,
+                          CrossFlowDrag, component_diffraction, has_speed_terms,
+                          radiation_coefficients, with_candidate_poles)
 from .sea_state import SEA_STATES, make_sea
+from .validity import (BREAKING_STEEPNESS, SEA_STATE_STEEPNESS, ValidityMonitor,
+                       breaking_steepness_problem)
+from .viscous_damping import VISCOUS_DAMPING
 
 __all__ = ["SeaSimulator", "RADIATION_MODELS", "SEA_OUTPUT_NAMES", "radiation_fit"]
 
@@ -42,13 +52,28 @@ SEA_STATE_VERSION = 1
 SEA_OUTPUT_NAMES = OUTPUT_NAMES          # the same names as the regular-wave Simulator
 
 _FITS = weakref.WeakKeyDictionary()
+#: speed_dependent fits kept per database (the most recent speeds)
+_SPEED_FITS_KEPT = 8
 
 
-def radiation_fit(db: SectionDatabase, hull: HullModel):
-    """The memory fit of ``db`` (computed once per database object, at load: ~1.5 s)."""
-    if db not in _FITS:
-        _FITS[db] = fit_database(db, hull.levels, hull._pad)
-    return _FITS[db]
+def radiation_fit(db: SectionDatabase, hull: HullModel, hull_interaction="full",
+                  forward_speed=0.0):
+    """The memory fit of ``db`` (computed once per database object and hull_interaction, at
+    load: 0.1-0.2 s); "speed_dependent": once per forward speed, on the full candidate pole set
+    (fmu_src.sea_options), the last few speeds kept."""
+    fits = _FITS.setdefault(db, {})
+    key = (hull_interaction, float(forward_speed) if hull_interaction == "speed_dependent"
+           else None)
+    if key not in fits:
+        a, b = radiation_coefficients(db, hull, hull_interaction, forward_speed)
+        fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b)
+        if hull_interaction == "speed_dependent":
+            fit = with_candidate_poles(fit, float(db.omega[-1]))
+            old = [k for k in fits if k[0] == "speed_dependent"]
+            for k in old[:max(0, len(old) - _SPEED_FITS_KEPT + 1)]:
+                del fits[k]
+        fits[key] = fit
+    return fits[key]
 
 
 class SeaSimulator:
@@ -65,13 +90,18 @@ class SeaSimulator:
     PARAMETERS = ("sea_state", "wave_amplitude", "wave_frequency", "significant_wave_height",
                   "peak_period", "peak_enhancement", "wave_seed", "wave_components",
                   "wave_table", "forward_speed", "mode", "ramp_periods", "sinkage", "trim",
-                  "max_step_fraction", "point_x", "froude_krylov_form")
+                  "max_step_fraction", "point_x", "froude_krylov_form", "validity",
+                  "viscous_damping", "viscous_damping_factor", "hull_interaction",
+                  "excitation_form", "radiation_speed_terms")
 
     def __init__(self, db, sea_state="regular", wave_amplitude=0.03, wave_frequency=5.0,
                  significant_wave_height=0.0, peak_period=1.0, peak_enhancement=3.3,
                  wave_seed=1, wave_components=150, wave_table="", forward_speed=0.0,
                  mode="quasi_nonlinear", ramp_periods=5.0, sinkage=0.0, trim=0.0,
-                 max_step_fraction=0.02, point_x=0.0, froude_krylov_form="complete"):
+                 max_step_fraction=0.02, point_x=0.0, froude_krylov_form="complete",
+                 validity="warn", viscous_damping="off", viscous_damping_factor=1.0,
+                 hull_interaction="full", excitation_form="paper", radiation_speed_terms="stf",
+                 on_validity_warning=None):
         if not isinstance(db, SectionDatabase):
             db = load_database(db)
         self.db = db
@@ -82,6 +112,18 @@ class SeaSimulator:
         if froude_krylov_form not in ("complete", "paper"):
             raise ValueError(f"froude_krylov_form = {froude_krylov_form!r} is not one of "
                              f"('complete', 'paper')")
+        _check_choice("viscous_damping", viscous_damping, VISCOUS_DAMPING)
+        _check_choice("hull_interaction", hull_interaction, HULL_INTERACTION)
+        _check_choice("excitation_form", excitation_form, EXCITATION_FORMS)
+        _check_choice("radiation_speed_terms", radiation_speed_terms, RADIATION_SPEED_TERMS)
+        if radiation_speed_terms not in MEMORY_RADIATION_SPEED_TERMS:
+            raise ValueError(f"radiation_speed_terms = {radiation_speed_terms!r} is not available "
+                             f"with radiation_model = 'memory' (allowed there: "
+                             f"{MEMORY_RADIATION_SPEED_TERMS}): {GERRITSMA_BEUKELMAN_REASON}")
+        vdf = _check_finite("viscous_damping_factor", viscous_damping_factor)
+        if vdf < 0:
+            raise ValueError(f"viscous_damping_factor = {vdf} is outside the allowed range "
+                             f"[0, inf)")
         msf = _check_finite("max_step_fraction", max_step_fraction)
         if not 0 < msf <= 0.5:
             raise ValueError(f"max_step_fraction = {msf} is outside the allowed range (0, 0.5]")
@@ -104,13 +146,19 @@ class SeaSimulator:
             ramp_periods=rp, sinkage=_check_finite("sinkage", sinkage, "m"),
             trim=_check_finite("trim", trim, "rad"), max_step_fraction=msf,
             point_x=_check_finite("point_x", point_x, "m"),
-            froude_krylov_form=froude_krylov_form)
+            froude_krylov_form=froude_krylov_form, validity=validity,
+            viscous_damping=viscous_damping, viscous_damping_factor=vdf,
+            hull_interaction=hull_interaction, excitation_form=excitation_form,
+            radiation_speed_terms=radiation_speed_terms)
+        # validity checks once per step (fmu_src/validity.py), as in the regular Simulator
+        self.validity = ValidityMonitor(validity, on_validity_warning).bind(db)
         p = self.params
         self.mode = mode
         self.point_x = p["point_x"]
         self._hull = hull = HullModel(db, p["sinkage"], p["trim"])
         self.x = hull.x
-        self.fit = radiation_fit(db, hull)
+        self._fit_speed = p["forward_speed"]
+        self.fit = radiation_fit(db, hull, hull_interaction, self._fit_speed)
         self._wb = station_weight_rows(self.x)                 # (4, n_x): w, wx, e, ex
         self._wbuf = np.empty((4, 2 * self.x.size))
         self._wbuf[:, 0::2] = self._wb
@@ -180,6 +228,12 @@ class SeaSimulator:
         U = self.forward_speed
         g = self.db.g
         sea = self.sea
+        p = self.params
+        if p["hull_interaction"] == "speed_dependent" and U != self._fit_speed:
+            # hook: blended coefficients refitted at the new speed (same poles: X carries over)
+            self.fit = radiation_fit(self.db, self._hull, "speed_dependent", U)
+            self._fit_speed = U
+            self._radiation_tables()
         lo, hi = self._omega_range(U)
         w0 = sea.frequency
         bad = np.flatnonzero((w0 < lo * (1 - 1e-9)) | (w0 > hi * (1 + 1e-9)))
@@ -192,11 +246,16 @@ class SeaSimulator:
         self.we = sea.encounter_frequency(U, g)
         self._we2 = np.concatenate((self.we, self.we))
         self._amp2 = np.concatenate((sea.amplitude, sea.amplitude))
-        self._uq = np.concatenate((-U / self.we, U / self.we)) * self._amp2
+        self._set_speed_term_vector()
         kx = np.outer(self.x, self.k)
         self._E = np.concatenate((np.cos(kx), -np.sin(kx)), axis=1)       # zeta = E @ cs
+        fd = None
+        if p["hull_interaction"] != "full" or p["excitation_form"] != "paper":
+            # hook: per-component coefficient forms (fmu_src.sea_options), not in the hot path
+            fd = component_diffraction(self.db, self._hull, self.k, self.we, sea.frequency, U,
+                                       p["hull_interaction"], p["excitation_form"])
         rows = excitation_tables(self.db, self._hull._pad, self.x, self.k, self.we,
-                                 self.params["froude_krylov_form"])
+                                 p["froude_krylov_form"], diffraction=fd)
         n_x, n_lev, L = rows.shape
         sl = np.zeros_like(rows)
         sl[:, :-1] = rows[:, 1:] - rows[:, :-1]
@@ -217,6 +276,46 @@ class SeaSimulator:
         self._C = self._hull.restoring_matrix()
         wmax = max(float(self.we.max()), float(np.abs(self._poles).max()) / 2.0)
         self._hmax = self.params["max_step_fraction"] * 2.0 * math.pi / wmax
+        self._drag = None          # hook: viscous cross-flow drag (fmu_src.sea_options)
+        if p["viscous_damping"] == "on":
+            self._drag = CrossFlowDrag(self._hull, U, sea.frequency, self.k,
+                                       p["viscous_damping_factor"])
+        self._steepness_check()
+
+    def _set_speed_term_vector(self):
+        """(U/omega_e)(-a, a) of the diffraction speed terms (0 for the forms without them)."""
+        if has_speed_terms(self.params["excitation_form"]):
+            U = self.forward_speed
+            self._uq = np.concatenate((-U / self.we, U / self.we)) * self._amp2
+        else:
+            self._uq = np.zeros_like(self._amp2)
+
+    def _steepness_check(self):
+        """None, or the function giving the steepness message of the sea (fmu_src.validity):
+        regular wave H/lambda > 1/7 (as the Simulator); irregular sea the significant steepness
+        Hs/lambda_p = 2 pi Hs/(g Tp^2) > 1/15 (DNV-RP-C205), Hs = 4 sqrt(m0) for a table."""
+        p, sea, g = self.params, self.sea, self.db.g
+        self._steep = None
+        if p["sea_state"] == "regular":
+            H, lam = 2.0 * p["wave_amplitude"], 2.0 * math.pi / float(self.k[0])
+            if H / lam > BREAKING_STEEPNESS:
+                self._steep = lambda: breaking_steepness_problem(H, lam)
+            return
+        hs = (p["significant_wave_height"] if p["sea_state"] != "table"
+              else 4.0 * math.sqrt(sea.variance))
+        lam = 2.0 * math.pi * g / sea.peak_frequency ** 2 if sea.peak_frequency > 0 else 0.0
+        if lam > 0 and hs / lam > SEA_STATE_STEEPNESS:
+            self._steep = lambda: breaking_steepness_problem(
+                hs, lam, what="the sea state", limit=SEA_STATE_STEEPNESS, limit_text="1/15",
+                symbols=("Hs", "lambda_p"),
+                consequence="a sea state this steep breaks (DNV-RP-C205 limit)")
+
+    def validity_wave(self, t):
+        """For fmu_src.validity: (an upper bound of |zeta| at every station, the elevation at the
+        stations (function), None or the steepness message (function)) at time t."""
+        cs, _ = self._time_vectors(t)
+        zr = self._ramp(t) * float(self.sea.amplitude.sum())
+        return zr, (lambda: self._E.dot(cs)), self._steep
 
     # -- parameters -----------------------------------------------------------------------------
     def set_forward_speed(self, forward_speed):
@@ -250,8 +349,8 @@ class SeaSimulator:
             self.params["wave_amplitude"] = amp
             self.sea.amplitude[:] = amp
             self._amp2[:] = amp
-            self._uq = np.concatenate((-self.forward_speed / self.we,
-                                       self.forward_speed / self.we)) * self._amp2
+            self._set_speed_term_vector()
+            self._steepness_check()
         if frequency is not None and frequency != self.params["wave_frequency"]:
             w0 = _check_finite("wave_frequency", frequency, "rad/s")
             self._hull.check_frequency_and_speed(w0, self.forward_speed)
@@ -317,6 +416,10 @@ class SeaSimulator:
             h5 = H5 - self._h5_rest + (HL + HQ5 * y5) * y5
         f3k, f3d, f5k, f5d = exciting_forces(Y, cs, cq)
         V = v3 - x * v5 + U * y5
+        if self._drag is not None:      # hook: quadratic cross-flow drag on v_r = V - w
+            fv3, fv5 = self._drag.force(V, cs)
+        else:
+            fv3 = fv5 = 0.0
         Xd, mu, r = memory_momentum_rates(self._poles, rho, mm, X, V)
         P = ainf * V + mu
         wb = self._wb
@@ -326,8 +429,8 @@ class SeaSimulator:
         wP, eP, exP = wb[0].dot(P), wb[2].dot(P), wb[3].dot(P)
         rad3 = -U * A0 * v5 - wr + U * eP            # radiation force without -A_inf xi''
         rad5 = U * A1 * v5 + wxr - U * exP + U * wP
-        r3 = f3k + f3d + h3 + self._ext3 + rad3
-        r5 = f5k + f5d + h5 + self._ext5 + rad5
+        r3 = f3k + f3d + h3 + self._ext3 + rad3 + fv3
+        r5 = f5k + f5d + h5 + self._ext5 + rad5 + fv5
         m11 = self._hull.mass + A0
         m12 = -A1
         m22 = self._hull.inertia + A2
@@ -346,7 +449,7 @@ class SeaSimulator:
             "pitch_moment_froude_krylov": f5k, "pitch_moment_diffraction": f5d,
             "pitch_moment_hydrostatic": h5, "pitch_moment_external": self._ext5,
             "pitch_moment_radiation": rad5 + A1 * a3 - A2 * a5,
-            "heave_force_viscous": 0.0, "pitch_moment_viscous": 0.0,   # not in the memory model
+            "heave_force_viscous": fv3, "pitch_moment_viscous": fv5,
             "clamped_sections": float(ncl), "clamped_sections_static": float(ncs),
             "ramp": self._ramp(t),
         }
@@ -382,6 +485,7 @@ class SeaSimulator:
         if not (math.isfinite(y3) and math.isfinite(y5) and math.isfinite(v3)
                 and math.isfinite(v5) and np.all(np.isfinite(X))):
             raise SimulationError(f"non-finite state after the step to t = {t0 + dt:.6g} s")
+        self.validity.check_step(self, (y3, y5), t0 + dt, None)   # may raise: no commit
         self._y = [y3, y5, v3, v5]
         self._X = X
         self.time = t0 + dt
@@ -403,7 +507,7 @@ class SeaSimulator:
             "state": list(self._y), "memory_re": self._X.real.ravel().tolist(),
             "memory_im": self._X.imag.ravel().tolist(),
             "external_force": [self._ext3, self._ext5], "ramp_duration": self._ramp_duration,
-            "clamp_events": self.clamp_events,
+            "clamp_events": self.clamp_events, "validity": self.validity.get_state(),
         }
 
     def set_state(self, s):
@@ -415,7 +519,7 @@ class SeaSimulator:
             raise ValueError(f"not a SeaSimulator state of version {SEA_STATE_VERSION}")
         try:
             if s["params"] != self.params:
-                self.__init__(self.db, **s["params"])
+                self.__init__(self.db, **s["params"], on_validity_warning=self.validity.on_warning)
             self.time = _check_finite("time", s["time"], "s")
             th = np.array(s["theta_ref"], dtype=float)
             X = np.array(s["memory_re"], float) + 1j * np.array(s["memory_im"], float)
@@ -427,6 +531,7 @@ class SeaSimulator:
             self._ext3, self._ext5 = (float(v) for v in s["external_force"])
             self._ramp_duration = float(s["ramp_duration"])
             self.clamp_events = int(s["clamp_events"])
+            self.validity.set_state(s.get("validity"))
         except KeyError as exc:
             raise ValueError(f"state dict is missing {exc}") from None
 

@@ -13,7 +13,8 @@ held for one encounter period, so a motion that exceeds a limit at every crest i
                    heave/pitch lies above the top draught level of the database (values clamped);
 * ``deck``       - the instantaneous waterline reaches the deck edge (``deck_height``);
 * ``wetdeck``    - it reaches the underside of the cross-deck (``wetdeck_height``, catamarans);
-* ``steepness``  - the wave is steeper than breaking, H/lambda > 1/7 (Michell 1893);
+* ``steepness``  - the wave is steeper than breaking, H/lambda > 1/7 (Michell 1893); an irregular
+                   sea: its significant steepness Hs/lambda_p > 1/15 (:data:`SEA_STATE_STEEPNESS`);
 * ``pitch``      - |pitch| exceeds the small-angle limit :data:`PITCH_LIMIT` (10 deg: tan and sin
                    differ from the angle by 1.0 % and 0.5 %; the strip model linearises them).
 
@@ -34,6 +35,10 @@ VALIDITY_MODES = ("warn", "error", "ignore")
 
 #: limiting steepness H/lambda of a deep-water wave (Michell 1893: 0.142 ~ 1/7)
 BREAKING_STEEPNESS = 1.0 / 7.0
+#: limiting significant steepness S_p = Hs/lambda_p = 2 pi Hs/(g Tp^2) of an irregular sea
+#: (DNV-RP-C205 (2010) s. 3.5.5: 1/15 for Tp <= 8 s, 1/25 for Tp >= 15 s at full scale; the
+#: larger, Tp-independent 1/15 is used since the steepness is scale-free and the scale unknown)
+SEA_STATE_STEEPNESS = 1.0 / 15.0
 #: small-angle limit of the pitch [rad]: 10 deg (tan differs from the angle by 1.0 %)
 PITCH_LIMIT = math.radians(10.0)
 
@@ -47,10 +52,13 @@ class ModelValidityWarning(UserWarning):
 
 
 def breaking_steepness_problem(heights, wavelengths, what="the wave",
-                               limit=BREAKING_STEEPNESS) -> Optional[str]:
+                               limit=BREAKING_STEEPNESS, limit_text="1/7",
+                               symbols=("H", "lambda"),
+                               consequence="a wave this steep cannot exist") -> Optional[str]:
     """Message for the steepest of the waves (heights H [m], wavelengths lambda [m]) whose H/lambda
     exceeds the breaking limit, else None.  Pass the components of a sea (H_j = 2 a_j) or the sea
-    state as a whole (e.g. Hs and the peak wavelength) with ``what`` naming them."""
+    state as a whole (e.g. Hs and the peak wavelength, with ``limit`` =
+    :data:`SEA_STATE_STEEPNESS`, ``symbols`` = ("Hs", "lambda_p")) with ``what`` naming them."""
     H = np.atleast_1d(np.asarray(heights, dtype=float))
     lam = np.atleast_1d(np.asarray(wavelengths, dtype=float))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -60,8 +68,9 @@ def breaking_steepness_problem(heights, wavelengths, what="the wave",
         return None
     j = int(np.argmax(steep))
     which = f" (component index {j})" if H.size > 1 else ""
-    return (f"{what}{which} is steeper than breaking: H/lambda = {steep[j]:.3g} > 1/7 "
-            f"(H = {H[j]:.4g} m, lambda = {lam[j]:.4g} m); a wave this steep cannot exist and "
+    h, lm = symbols
+    return (f"{what}{which} is steeper than breaking: {h}/{lm} = {steep[j]:.3g} > {limit_text} "
+            f"({h} = {H[j]:.4g} m, {lm} = {lam[j]:.4g} m); {consequence} and "
             f"the model is not valid")
 
 
@@ -86,14 +95,14 @@ class ValidityMonitor:
         hull, db = sim.hull, sim.db
         heave, pitch = y[0], y[1]
         x = hull.x
-        zr = sim.wave_amplitude * sim._ramp(t)
+        zr, elevation, steep = self._wave_terms(sim, t, phase)
         top = hull.levels[-1]
         if hull is not self._hull:                  # bounds of eq. 3 over the sections
             self._hull, self._d_rest_max = hull, float(hull.d_rest.max())
             self._x_max = float(np.abs(x).max())
         d_max = self._d_rest_max - heave + self._x_max * abs(pitch) + zr  # >= every draught
         if d_max >= min(top, self._deck, self._wetdeck):                  # then exactly:
-            d = self._draught(hull.d_rest, x, heave, pitch, zr * np.cos(phase + sim.k * x))
+            d = self._draught(hull.d_rest, x, heave, pitch, elevation())
             d_max = max(d.max(), (hull.d_rest - (heave - x * pitch)).max())  # and calm water
         found = {}
         if d_max >= self._wetdeck:
@@ -102,8 +111,7 @@ class ValidityMonitor:
             found["deck"] = ("the deck edge", "deck_height", self._deck)
         elif d_max > top:
             found["database"] = None
-        steepness = 2.0 * sim.wave_amplitude * sim.k / (2.0 * math.pi)   # H / lambda
-        if steepness > BREAKING_STEEPNESS:
+        if steep is not None:
             found["steepness"] = None
         if abs(pitch) > PITCH_LIMIT:
             found["pitch"] = None
@@ -121,13 +129,27 @@ class ValidityMonitor:
                 found[key] = (f"largest sectional draught {d_max:.4g} m at t = {t:.6g} s; above "
                               f"the top database level {top:.4g} m the coefficients are clamped")
             elif key == "steepness":
-                found[key] = f"at t = {t:.6g} s " + breaking_steepness_problem(
-                    2.0 * sim.wave_amplitude, 2.0 * math.pi / sim.k)
+                found[key] = f"at t = {t:.6g} s " + steep()
             else:
                 found[key] = (f"|pitch| = {math.degrees(abs(pitch)):.4g} deg at t = {t:.6g} s "
                               f"exceeds the small-angle limit "
                               f"{math.degrees(PITCH_LIMIT):.4g} deg")
         return found
+
+    @staticmethod
+    def _wave_terms(sim, t, phase):
+        """(zr, elevation, steep): an upper bound of |zeta| at every station at time t, a function
+        giving zeta at the stations and None or a function giving the steepness message.  The
+        regular wave of a fmu_src.model.Simulator here; a SeaSimulator (a sum of components)
+        provides them as ``validity_wave(t)``."""
+        if hasattr(sim, "validity_wave"):
+            return sim.validity_wave(t)
+        zr = sim.wave_amplitude * sim._ramp(t)
+        steep = None
+        if 2.0 * sim.wave_amplitude * sim.k / (2.0 * math.pi) > BREAKING_STEEPNESS:   # H/lambda
+            def steep():
+                return breaking_steepness_problem(2.0 * sim.wave_amplitude, 2.0 * math.pi / sim.k)
+        return zr, (lambda: zr * np.cos(phase + sim.k * sim.hull.x)), steep
 
     def bind(self, db):
         """Deck and wet-deck heights of the database (inf where absent)."""

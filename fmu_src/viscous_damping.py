@@ -37,7 +37,7 @@ import math
 import numpy as np
 
 __all__ = ["VISCOUS_DAMPING", "section_drag_coefficient", "equivalent_bilge_radius",
-           "ViscousDamping", "lorentz_coefficient"]
+           "ViscousDamping", "lorentz_coefficient", "wave_velocity_rows"]
 
 VISCOUS_DAMPING = ("off", "on")
 
@@ -81,6 +81,15 @@ def section_drag_coefficient(beam, draught, area):  # DNV-RP-C205 Table E-1 (Hoe
     return np.where(wet, cd, 0.0)
 
 
+def wave_velocity_rows(x, depth, wave_frequency, k):  # w = -w0 zeta0 e^{-k z_e} sin(w_e t + k x)
+    """(cw, sw) with the incident vertical water velocity w(x) = a cw + b sw for the wave
+    zeta = a cos(kx) - b sin(kx) (a = zeta0 cos theta, b = zeta0 sin theta) at the centroid
+    depth ``depth`` of every station; ``x``, ``depth`` (n_x,) and a scalar (w0, k), or arrays
+    (n_x, 1) and (n,) for n components (then (n_x, n) each)."""
+    decay = wave_frequency * np.exp(-k * depth)
+    return -decay * np.sin(k * x), -decay * np.cos(k * x)
+
+
 def lorentz_coefficient(amplitude):  # Lorentz: |v| v -> 8/(3 pi) |V| v (equal energy per cycle)
     return 8.0 / (3.0 * math.pi) * np.asarray(amplitude, float)
 
@@ -113,9 +122,9 @@ class ViscousDamping:
         self.U = float(forward_speed)
         self.omega_e = float(omega_e)
         ze = np.clip(d - zc, 0.0, None)                             # centroid depth
-        decay = wave_frequency * np.exp(-k * ze)
-        self.cw = -decay * np.sin(k * hull.x)     # w(x) = a cw + b sw (a, b as in lookup)
-        self.sw = -decay * np.cos(k * hull.x)
+        self.centroid_depth = ze
+        # w(x) = a cw + b sw (a, b as in lookup)
+        self.cw, self.sw = wave_velocity_rows(hull.x, ze, wave_frequency, k)
         self.linear = None                        # Lorentz b_eq * weight per station, or None
         # fast path: v_r = P @ (v3 + U xi5, v5, a, b); (F3, F5) = G @ g(v_r)
         self._P = np.column_stack((np.ones_like(self.x), -self.x, -self.cw, -self.sw))
