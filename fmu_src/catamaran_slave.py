@@ -33,6 +33,7 @@ from pathlib import Path
 from fmu_src.database import load_database
 from fmu_src.fmi_slave import FmuVariable, GuardedSlave, ModelError
 from fmu_src.model import MODES, Simulator, forward_speed_range, wave_frequency_range
+from fmu_src.sea_options import GERRITSMA_BEUKELMAN_REASON, MEMORY_RADIATION_SPEED_TERMS
 from fmu_src.sea_simulator import RADIATION_MODELS, SeaSimulator
 from fmu_src.sea_state import SEA_STATES
 from fmu_src.validity import PITCH_LIMIT, VALIDITY_MODES
@@ -120,13 +121,15 @@ VARIABLES = (
     _par("radiation_speed_terms", "fixed",
          "Forward-speed terms of the radiation coefficients: 'stf' (default: eqs. 6-13, "
          "Salvesen-Tuck-Faltinsen with end terms) or 'gerritsma_beukelman' (modified strip "
-         "theory: relative-motion momentum, no Timman-Newman U/w_e^2 terms)",
+         "theory: relative-motion momentum, no Timman-Newman U/w_e^2 terms; not with "
+         "radiation_model = 'memory', which has no causal time-domain form of it)",
          type="String", start="stf", choices=RADIATION_SPEED_TERMS),
     _par("viscous_damping", "fixed",
          "Viscous cross-flow damping per section (beyond the paper, whose part II has none): "
          "'off' (default) or 'on' (quadratic drag on the relative vertical velocity, C_D of a "
          "rounded rectangle after DNV-RP-C205 / Hoerner from each section's beam, draught and "
-         "bilge radius; Lorentz-linearised at wave_amplitude in linear mode)",
+         "bilge radius; Lorentz-linearised at wave_amplitude in linear mode; with "
+         "radiation_model = 'memory' quadratic in both modes, on the summed wave's velocity)",
          type="String", start="off", choices=VISCOUS_DAMPING),
     _par("viscous_damping_factor", "fixed",
          "Factor on the sectional cross-flow drag coefficients (with viscous_damping = 'on')",
@@ -147,7 +150,8 @@ VARIABLES = (
          type="Boolean", start=False),
     _par("validity", "fixed",
          "What to do when the motion leaves the validity range of the model (sections above the "
-         "database, deck or wet-deck reached, wave steeper than breaking H/lambda > 1/7, "
+         "database, deck or wet-deck reached, wave steeper than breaking H/lambda > 1/7 "
+         "(irregular seas: Hs/lambda_p > 1/15), "
          f"|pitch| > {math.degrees(PITCH_LIMIT):g} deg; docs/fmu.md): 'warn' logs one warning "
          "per episode and returns fmi2Warning from that fmi2DoStep, 'error' returns fmi2Error "
          "and rolls the step back, 'ignore' does neither", type="String", start="warn",
@@ -292,13 +296,11 @@ class CatamaranMotions(GuardedSlave):
             return [f"radiation_model = {self.radiation_model!r} is not allowed with sea_state = "
                     f"{self.sea_state!r}: irregular seas need radiation_model = 'memory' (the "
                     f"frequency-domain coefficients hold for one encounter frequency only)"]
-        if self.radiation_model == "memory":
-            for name, default in (("viscous_damping", "off"), ("hull_interaction", "full"),
-                                  ("excitation_form", "paper"),
-                                  ("radiation_speed_terms", "stf")):
-                if getattr(self, name) != default:
-                    return [f"{name} = {getattr(self, name)!r} is not available with "
-                            f"radiation_model = 'memory'; allowed there: {default!r}"]
+        if (self.radiation_model == "memory"
+                and self.radiation_speed_terms not in MEMORY_RADIATION_SPEED_TERMS):
+            return [f"radiation_speed_terms = {self.radiation_speed_terms!r} is not available "
+                    f"with radiation_model = 'memory' (allowed there: "
+                    f"{MEMORY_RADIATION_SPEED_TERMS}): {GERRITSMA_BEUKELMAN_REASON}"]
         if self.sea_state != "regular":
             _, uhi = forward_speed_range(self.db)
             U = float(self.forward_speed)
@@ -328,7 +330,11 @@ class CatamaranMotions(GuardedSlave):
                     wave_table=self.wave_table, forward_speed=self.forward_speed,
                     mode=self.mode, ramp_periods=self.ramp_periods, sinkage=self.sinkage,
                     trim=self.trim, max_step_fraction=self.max_step_fraction,
-                    point_x=self.point_x, froude_krylov_form=self.froude_krylov_form)
+                    point_x=self.point_x, froude_krylov_form=self.froude_krylov_form,
+                    validity=self.validity, viscous_damping=self.viscous_damping,
+                    viscous_damping_factor=self.viscous_damping_factor,
+                    hull_interaction=self.hull_interaction, excitation_form=self.excitation_form,
+                    on_validity_warning=self._validity_messages.append)
             except ValueError as exc:
                 raise ModelError(str(exc)) from None
             dropped = self.sim.sea.dropped_energy_fraction
