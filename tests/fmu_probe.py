@@ -250,11 +250,13 @@ def case_calls(h: Host):
     return out
 
 
-def case_validity(h: Host, mode, amplitude, steps):
-    """Run a regular wave of the given amplitude with validity = mode: statuses and messages."""
+def case_validity(h: Host, mode, amplitude, steps, radiation_model="frequency"):
+    """Run a regular wave of the given amplitude with validity = mode (and radiation_model):
+    statuses and messages."""
     L = h.lib
     c = h.instantiate()
     assert h.set_string(c, "validity", mode.encode()) == 0, h.messages
+    assert h.set_string(c, "radiation_model", radiation_model.encode()) == 0, h.messages
     assert h.set_reals(c, {"wave_amplitude": amplitude, "wave_frequency": 5.0,
                            "ramp_periods": 1.0}) == 0
     assert [L.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), L.fmi2EnterInitializationMode(c),
@@ -287,7 +289,7 @@ def main(argv):
     elif case == "calls":
         result = case_calls(h)
     elif case == "validity":
-        result = case_validity(h, args[0], float(args[1]), int(args[2]))
+        result = case_validity(h, args[0], float(args[1]), int(args[2]), *args[3:])
     else:
         raise SystemExit(f"unknown case {case!r}")
     print("RESULT " + json.dumps(result))

@@ -279,6 +279,21 @@ def test_fmu_validity_warn_error_ignore(unzipped):
     assert any("steeper than breaking" in m for m in texts(huge["messages"], 1))
 
 
+def test_fmu_validity_with_the_memory_model(unzipped):
+    """radiation_model = 'memory' (SeaSimulator), the same regular-wave case in a subprocess:
+    the same statuses and messages as the regular model's (fmu_src/validity.py reused)."""
+    warn = probe("validity", unzipped, "warn", 0.5, 300, "memory")
+    warnings = texts(warn["messages"], 1)
+    assert warn["statuses"][0] == 1 and 3 not in warn["statuses"]
+    kinds = [sum(k in m for m in warnings) for k in
+             ("steeper than breaking: H/lambda", "deck edge", "small-angle limit")]
+    assert kinds == [1, 1, 1], warnings
+    err = probe("validity", unzipped, "error", 0.5, 300, "memory")
+    assert err["statuses"] == [3]
+    assert err["rollback"]["pitch_after"] == err["rollback"]["pitch_before"]
+    assert any("validity = 'error'" in m for m in texts(err["messages"], 3))
+
+
 # ------------------------------------------------------------------------------ fmuCheck
 def fmucheck_path():
     """FMUCHECK, else /work/shared/tools/fmucheck, else ../shared/tools/fmucheck beside the repo

@@ -77,7 +77,8 @@ def test_irregular_sea_through_fmpy_equals_the_python_api(small):
     ({"wave_components": 0}, "wave_components"),
     ({"sea_state": "table", "wave_table": "/nonexistent/sea.txt"}, "wave_table"),
     ({"radiation_speed_terms": "gerritsma_beukelman"}, "radiation_speed_terms"),  # not in memory
-    ({"excitation_form": "relative_motion"}, "excitation_form"),
+    ({"hull_interaction": "partial"}, "hull_interaction"),
+    ({"viscous_damping_factor": -1.0}, "viscous_damping_factor"),
 ])
 def test_bad_sea_parameters_give_fmi2Error_naming_the_variable(small, tmp_path, bad, word):
     from fmu_tools import hosts
@@ -134,4 +135,72 @@ def test_fmu_state_of_the_memory_model_restores_bit_identically(small, tmp_path)
         assert again == ref
     s.freeFMUstate(state)
     s.terminate()
+    s.freeInstance()
+
+
+def _slave(small, tmp_path, values, log):
+    from fmu_tools import hosts
+    from test_fmu_infrastructure import open_slave
+    unzipped = hosts.extract_fmu(small[1], tmp_path / "unz")
+    s = open_slave(small[1], unzipped, "opts", log=log, init=False)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    for k, v in values.items():
+        setter = (s.setString if isinstance(v, str) else
+                  s.setInteger if isinstance(v, int) else s.setReal)
+        setter([s.vr[k]], [v])
+    return s
+
+
+OPTIONS = {"viscous_damping": "on", "viscous_damping_factor": 1.5,
+           "hull_interaction": "speed_dependent", "excitation_form": "wave_frequency",
+           "validity": "warn", "forward_speed": 0.6}
+
+
+def test_memory_model_options_through_fmpy_equal_the_python_api(small):
+    """viscous_damping, hull_interaction, excitation_form and validity with radiation_model =
+    'memory' through the real FMU = the Python API (1e-12), and a speed change in the run (the
+    speed_dependent refit) too."""
+    path, fmu = small
+    values = {**SEA, **OPTIONS}
+    res = simulate_fmu(str(fmu), start_values=values, stop_time=3.0, output_interval=0.05,
+                       output=["heave", "pitch", "heave_force_viscous"])
+    kw = {k: v for k, v in values.items() if k != "radiation_model"}
+    sim = SeaSimulator(load_database(path), **kw)
+    ref = [sim.outputs()]
+    for _ in range(len(res) - 1):
+        sim.step(0.05)
+        ref.append(sim.outputs())
+    for name in ("heave", "pitch", "heave_force_viscous"):
+        np.testing.assert_allclose(res[name], [r[name] for r in ref], rtol=0, atol=1e-12)
+    assert np.ptp(res["heave_force_viscous"]) > 0
+
+
+@pytest.mark.parametrize("mode", ["warn", "error", "ignore"])
+def test_memory_model_validity_through_the_fmu(small, tmp_path, mode):
+    """An irregular sea steeper than Hs/lambda_p = 1/15 (DNV-RP-C205): 'warn' logs the message
+    once with fmi2Warning and runs on, 'error' returns fmi2Error from the first doStep (not
+    committed), 'ignore' neither."""
+    from test_fmu_infrastructure import Logged, status_of
+    log = Logged()
+    steep = {**SEA, "significant_wave_height": 0.22, "validity": mode}   # Hs/lambda_p = 0.0719
+    s = _slave(small, tmp_path, steep, log)
+    assert status_of(s.exitInitializationMode) == 0
+    vr = [s.vr["heave"]]
+    statuses = []
+    for i in range(10):
+        before = s.getReal(vr)
+        statuses.append(status_of(s.doStep, i * 0.05, 0.05))
+        if statuses[-1] == 3:
+            assert s.getReal(vr) == before
+            break
+    found = [(st, m) for st, m in log.messages if "steeper than breaking" in m]
+    print(mode, statuses, found)
+    if mode == "warn":
+        assert statuses == [0] * 10 and len(found) == 1 and found[0][0] == 1
+        assert "the sea state is steeper than breaking: Hs/lambda_p = 0.0719 > 1/15" in found[0][1]
+    elif mode == "error":
+        assert statuses == [3] and any(st == 3 for st, _ in found)
+    else:
+        assert statuses == [0] * 10 and found == []
     s.freeInstance()
