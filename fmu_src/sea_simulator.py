@@ -195,6 +195,8 @@ class SeaSimulator:
         self._poles = f.state_poles
         j, t = self._level_index(self._hull.d_rest)
         self._rad_rest = self._radiation_readout(j, t)
+        if hasattr(self, "_wave_fast"):
+            self._fast_tables()
 
     def _radiation_readout(self, j, t):
         """(a_inf, rho, m) at fractional level index j + t of every station."""
@@ -281,6 +283,66 @@ class SeaSimulator:
             self._drag = CrossFlowDrag(self._hull, U, sea.frequency, self.k,
                                        p["viscous_damping_factor"])
         self._steepness_check()
+        self._fast_tables()
+
+    def _fast_tables(self):
+        """Tables of the fast stage (:meth:`_rhs_fast`, quasi-non-linear): the station weights,
+        the speed terms and the linear interpolation along the draught folded into the rows, so a
+        stage needs only the two sums F3, F5 of each part.  Per (station, level) row, value then
+        slope (the next level minus this one):
+
+        * waves (2, 2, 2n): the heave and pitch exciting force per (a cos theta, a sin theta):
+          w (FK + D) + e Dq and -wx (FK + D) + w FKm + (w - ex) Dq, Dq = (q Im D, -q Re D) the
+          speed terms q_j = U/omega_e_j of eqs. 18-20 (0 without them; model.exciting_force_
+          coefficients), FKm the horizontal Froude-Krylov moment ("complete");
+        * memory (2, 2, 2(P+1)): (Re, -Im) of -w rho + U e m and wx rho + U (w - ex) m, so that
+          the memory force is Re sum h X (the -int r dx + U [mu]_L, int x r dx - U [x mu]_L +
+          U int mu dx of section 13.2);
+        * a_inf (2, 7): a_inf times w, wx, wxx, e, ex, w - ex, (w - ex) x.
+        """
+        n = self.we.size
+        n2 = 2 * n
+        wb = self._wb
+        w, wx, e, ex = (v[:, None, None] for v in wb)
+        n_x = self.x.size
+        rows = self._wave_table.reshape(n_x, -1, 2, self._L)[:, :, 0]      # values
+        FK, D = rows[..., :n2], rows[..., n2:2 * n2]
+        q = (self.forward_speed / self.we if has_speed_terms(self.params["excitation_form"])
+             else np.zeros(n))
+        Dq = np.concatenate((q * D[..., n:], -q * D[..., :n]), axis=-1)
+        heave = w * (FK + D) + e * Dq
+        pitch = -wx * (FK + D) + (w - ex) * Dq
+        if self._L > 2 * n2:                   # froude_krylov_form "complete"
+            pitch = pitch + w * rows[..., 2 * n2:]
+        self._wave_fast = self._with_slopes(np.stack((heave, pitch), axis=2))
+        rho, m = self.fit.readout()
+        U = self.forward_speed
+        h = np.stack((-w * rho + U * e * m, wx * rho + U * (w - ex) * m), axis=2)
+        self._mem_fast = self._with_slopes(
+            np.stack((h.real, -h.imag), axis=-1).reshape(h.shape[:3] + (-1,)))
+        w, wx, e, ex = wb
+        K = np.stack((w, wx, wx * self.x, e, ex, w - ex, (w - ex) * self.x), axis=1)
+        self._ainf_fast = self._with_slopes(self.fit.a_inf[..., None] * K[:, None, :])
+        self._tt2 = np.ones(2 * n_x)           # [1, t_0, 1, t_1, ...]: value + t * slope
+        st = self._static                      # hydrostatic rows of model.lookup (calm water)
+        cols = [Y_NAMES.index(c) for c in ("h3", "h5", "hl", "hq3", "hq5")]
+        ny = len(Y_NAMES)
+        self._hs = (np.ascontiguousarray(st.P[n_x:, :3]), st.lo[n_x:].copy(), st.hi[n_x:].copy(),
+                    np.ascontiguousarray(st.table[:, cols + [ny + c for c in cols]]),
+                    np.ones(2 * n_x)) if st.uniform else None
+        self._hs_rest = self._hydrostatic_terms(0.0, 0.0)[:2]   # the same arithmetic: 0 at rest
+        self._xneg = -self.x
+        self._mass, self._inertia = self._hull.mass, self._hull.inertia
+        self._invalidate_caches()
+
+    @staticmethod
+    def _with_slopes(v):
+        """(n_x, n_lev, ...) -> (n_x n_lev, 2, ...) rows of the value and the slope to the next
+        level (0 at the top: clamped)."""
+        sl = np.zeros_like(v)
+        sl[:, :-1] = v[:, 1:] - v[:, :-1]
+        out = np.stack((v, sl), axis=2)
+        return np.ascontiguousarray(out.reshape((-1,) + out.shape[2:]))
 
     def _set_speed_term_vector(self):
         """(U/omega_e)(-a, a) of the diffraction speed terms (0 for the forms without them)."""
@@ -313,9 +375,8 @@ class SeaSimulator:
     def validity_wave(self, t):
         """For fmu_src.validity: (an upper bound of |zeta| at every station, the elevation at the
         stations (function), None or the steepness message (function)) at time t."""
-        cs, _ = self._time_vectors(t)
-        zr = self._ramp(t) * float(self.sea.amplitude.sum())
-        return zr, (lambda: self._E.dot(cs)), self._steep
+        zeta = self._time_terms(t)[1] - self._hull.d_rest
+        return float(np.abs(zeta).max()), (lambda: zeta), self._steep
 
     # -- parameters -----------------------------------------------------------------------------
     def set_forward_speed(self, forward_speed):
@@ -351,6 +412,7 @@ class SeaSimulator:
             self._amp2[:] = amp
             self._set_speed_term_vector()
             self._steepness_check()
+            self._invalidate_caches()
         if frequency is not None and frequency != self.params["wave_frequency"]:
             w0 = _check_finite("wave_frequency", frequency, "rad/s")
             self._hull.check_frequency_and_speed(w0, self.forward_speed)
@@ -386,6 +448,114 @@ class SeaSimulator:
         self._phase0 = np.concatenate((self._theta_ref, self._theta_ref - 0.5 * math.pi))
         n = self._theta_ref.size
         self._swap = np.concatenate((np.arange(n, 2 * n), np.arange(n)))
+        self._invalidate_caches()
+
+    def _invalidate_caches(self):
+        """Forget the kept time terms and gathered rows (after any change of the sea, the
+        phases, the tables or the state)."""
+        self._cache_t = None
+        self._jc = None
+
+    def _time_terms(self, t):
+        """(cs, d_rest + zeta at the stations, the drag's wave velocity or None) at time t, kept
+        for the next call at the same t (RK4 stages 2 and 3; stage 4 and the next stage 1).
+        cs = R (a cos theta, a sin theta) as :meth:`_time_vectors`."""
+        c = self._cache_t
+        if c is not None and c[0] == t:
+            return c[1]
+        cs = self._we2 * (t - self._t_ref)
+        cs += self._phase0
+        np.cos(cs, out=cs)
+        R = self._ramp(t)
+        cs *= self._amp2 if R == 1.0 else self._amp2 * R
+        dz = self._E.dot(cs)
+        dz += self._hull.d_rest
+        terms = (cs, dz, None if self._drag is None else self._drag.W.dot(cs))
+        self._cache_t = (t, terms)
+        self._Rt = None                     # the rows times the time vector: to be recomputed
+        return terms
+
+    def _station_rows(self, j, cs, t):
+        """The fast-table rows of every station at level index j (kept per station: only the
+        stations whose level changed are gathered again) and the wave rows times cs (kept per
+        time; always the product of all rows, so the result does not depend on the history)."""
+        if self._jc is None:
+            rows = self._row0 + j
+            self._Gw = self._wave_fast.take(rows, axis=0)
+            self._Gm = self._mem_fast.take(rows, axis=0)
+            self._Ga = self._ainf_fast.take(rows, axis=0)
+            self._jc = j
+            self._Rt = None
+        elif j.tobytes() != self._jc.tobytes():
+            idx = np.flatnonzero(j != self._jc)
+            if idx.size:
+                rows = self._row0[idx] + j[idx]
+                self._Gw[idx] = self._wave_fast.take(rows, axis=0)
+                self._Gm[idx] = self._mem_fast.take(rows, axis=0)
+                self._Ga[idx] = self._ainf_fast.take(rows, axis=0)
+                self._jc = j
+                self._Rt = None
+        if self._Rt != t:
+            Gw = self._Gw
+            self._R = Gw.reshape(-1, Gw.shape[-1]).dot(cs)
+            self._Rt = t
+        return self._R, self._Gm, self._Ga
+
+    def _hydrostatic_terms(self, y3, y5):  # eqs. (21)-(23), model.hydrostatic_force_terms
+        """(h3, h5, hl, hq3, hq5) at the calm-water draughts of (heave, pitch): the hydrostatic
+        rows of :func:`fmu_src.model.lookup` only (uniform fine grid), else lookup itself."""
+        if self._hs is None:
+            return lookup(self._static, y3, y5, 0.0, 0.0)[16:21]
+        P, lo, hi, tab, w2 = self._hs
+        us = P.dot(np.array((1.0, y3, y5)))
+        np.minimum(us, hi, out=us)
+        np.maximum(us, lo, out=us)
+        js = us.astype(np.intp)
+        np.subtract(us, js, out=w2[1::2])
+        return w2.dot(tab.take(js, axis=0).reshape(w2.size, 5)).tolist()
+
+    def _rhs_fast(self, t, y3, y5, v3, v5, X):  # eqs. of _rhs, quasi-non-linear, fused
+        """Accelerations and memory-state derivatives as :meth:`_rhs` (quasi-non-linear mode;
+        the same equations to round-off, tested): the weights folded into the tables
+        (:meth:`_fast_tables`), the rows of a station gathered again only when its level
+        changes, one product with the time vector per time."""
+        cs, dz, wcs = self._time_terms(t)
+        U = self.forward_speed
+        d = self.x * y5
+        d += dz
+        d -= y3
+        u = np.interp(d, self._levels, self._lev_index)
+        j = np.minimum(u.astype(np.intp), self._levels.size - 2)
+        tt2 = self._tt2
+        np.subtract(u, j, out=tt2[1::2])
+        R, Gm, Ga = self._station_rows(j, cs, t)
+        f3, f5 = tt2.dot(R.reshape(tt2.size, 2)).tolist()
+        sm = np.matmul(Gm.reshape(Gm.shape[0], -1, Gm.shape[-1]), X.view(float)[:, :, None])
+        m3, m5 = tt2.dot(sm.reshape(tt2.size, 2)).tolist()
+        A0, A1, A2, Se, Sex, Sw, Swx = tt2.dot(Ga.reshape(tt2.size, -1)).tolist()
+        H3, H5, HL, HQ3, HQ5 = self._hydrostatic_terms(y3, y5)
+        V = self._xneg * v5
+        vu = v3 + U * y5
+        V += vu
+        if wcs is not None:             # hook: quadratic cross-flow drag on v_r = V - w
+            vr = V - wcs
+            g = np.abs(vr)
+            g *= vr
+            fv3, fv5 = self._drag.G.dot(g).tolist()
+        else:
+            fv3 = fv5 = 0.0
+        Xd = self._poles * X
+        Xd += V[:, None]
+        r3 = (f3 + H3 - self._hs_rest[0] + HQ3 * y5 * y5 + self._ext3 + fv3
+              - U * A0 * v5 + U * (vu * Se - v5 * Sex) + m3)
+        r5 = (f5 + H5 - self._hs_rest[1] + (HL + HQ5 * y5) * y5 + self._ext5 + fv5
+              + U * A1 * v5 + U * (vu * Sw - v5 * Swx) + m5)
+        m11 = self._mass + A0
+        m22 = self._inertia + A2
+        det = m11 * m22 - A1 * A1
+        if not det > 0.0:
+            raise SimulationError(f"singular inertia matrix at t = {t:.6g} s (det = {det:.6g})")
+        return (m22 * r3 + A1 * r5) / det, (m11 * r5 + A1 * r3) / det, Xd
 
     def _rhs(self, t, y3, y5, v3, v5, X, detail=False):
         """Accelerations and memory-state derivatives at time t."""
@@ -462,12 +632,15 @@ class SeaSimulator:
             raise ValueError(f"dt = {dt} s must be positive; allowed range (0, inf) s")
         n = max(1, int(math.ceil(dt / self._hmax - 1e-9)))
         h = dt / n
-        rhs = self._rhs
+        rhs = self._rhs if self.mode == "linear" else self._rhs_fast
         t0 = self.time
         y3, y5, v3, v5 = self._y
         X = self._X
+        t_next = t0
         for i in range(n):
-            t = t0 + i * h
+            t = t_next
+            # the end of the sub-step computed as the next one's start (the kept time terms)
+            t_next = t0 + dt if i == n - 1 else t0 + (i + 1) * h
             hh = 0.5 * h
             a1, b1, K1 = rhs(t, y3, y5, v3, v5, X)
             p3, p5, q3, q5 = y3 + hh * v3, y5 + hh * v5, v3 + hh * a1, v5 + hh * b1
@@ -475,7 +648,7 @@ class SeaSimulator:
             r3, r5, s3, s5 = y3 + hh * q3, y5 + hh * q5, v3 + hh * a2, v5 + hh * b2
             a3, b3, K3 = rhs(t + hh, r3, r5, s3, s5, X + hh * K2)
             u3, u5, w3, w5 = y3 + h * s3, y5 + h * s5, v3 + h * a3, v5 + h * b3
-            a4, b4, K4 = rhs(t + h, u3, u5, w3, w5, X + h * K3)
+            a4, b4, K4 = rhs(t_next, u3, u5, w3, w5, X + h * K3)
             h6 = h / 6.0
             y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3)
             y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5)
@@ -532,6 +705,7 @@ class SeaSimulator:
             self._ramp_duration = float(s["ramp_duration"])
             self.clamp_events = int(s["clamp_events"])
             self.validity.set_state(s.get("validity"))
+            self._invalidate_caches()
         except KeyError as exc:
             raise ValueError(f"state dict is missing {exc}") from None
 
