@@ -17,6 +17,7 @@ import math
 import statistics
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -26,9 +27,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from fmu_src.database import load_database  # noqa: E402
-from fmu_src.irregular_excitation import exciting_forces  # noqa: E402
-from fmu_src.memory_radiation import memory_momentum_rates  # noqa: E402
-from fmu_src.model import Simulator, lookup  # noqa: E402
+from fmu_src.model import Simulator  # noqa: E402
 from fmu_src.sea_simulator import SeaSimulator  # noqa: E402
 
 
@@ -51,33 +50,47 @@ def per_call(fn, n, runs):
 
 
 def split(sim, n, runs):
-    """Per-stage cost [us] of the wave part, the radiation part (as in SeaSimulator._rhs)."""
+    """Per-stage cost [us] of the parts of the fused stage (SeaSimulator._rhs_fast): waves (the
+    time terms at a new time, the level indices, the station rows and their product with the
+    time vector), radiation (memory read-out and state derivatives, a_inf sums) and the
+    hydrostatic lookup; the rest of a step is RK4 bookkeeping, the 2x2 solve and validity."""
     t = sim.time
     y3, y5, v3, v5 = sim._y
     X = sim._X
-    x = sim.x
+    sim._rhs_fast(t, y3, y5, v3, v5, X)
+    tt2 = sim._tt2
+    cs, dz, _ = sim._time_terms(t)
 
     def waves():
-        cs, cq = sim._time_vectors(t)
-        d = sim.hull.d_rest + sim._E.dot(cs) - (y3 - x * y5)
-        j, tt = sim._level_index(d)
-        G = sim._wave_table.take(sim._row0 + j, axis=0)
-        np.multiply(sim._wb, tt, out=sim._wbuf[:, 1::2])
-        exciting_forces(sim._wbuf.dot(G.reshape(2 * x.size, sim._L)), cs, cq)
-    d = sim.hull.d_rest - (y3 - x * y5)
-    j, tt = sim._level_index(d)
+        sim._cache_t = None                 # a new time: cos, elevation, the wave product
+        c, z, _ = sim._time_terms(t)
+        d = sim.x * y5
+        d += z
+        d -= y3
+        u = np.interp(d, sim._levels, sim._lev_index)
+        j = np.minimum(u.astype(np.intp), sim._levels.size - 2)
+        np.subtract(u, j, out=tt2[1::2])
+        R, _, _ = sim._station_rows(j, c, t)
+        tt2.dot(R.reshape(tt2.size, 2)).tolist()
 
     def radiation():
-        ainf, rho, mm = sim._radiation_readout(j, tt)
-        V = v3 - x * v5 + sim.forward_speed * y5
-        Xd, mu, r = memory_momentum_rates(sim._poles, rho, mm, X, V)
-        P = ainf * V + mu
-        sim._wb[:2].dot(ainf), sim._wxx.dot(ainf), sim._wb[:2].dot(r), sim._wb[[0, 2, 3]].dot(P)
+        z = sim._zbuf
+        Xv = X.view(float)
+        z[0] = Xv
+        np.multiply(Xv, tt2[1::2, None], out=z[1])
+        sim._Gm.reshape(2, -1).dot(z.reshape(-1)).tolist()
+        tt2.dot(sim._Ga.reshape(tt2.size, -1)).tolist()
+        V = sim._xneg * v5
+        V += v3 + sim.forward_speed * y5
+        Xd = sim._poles * X
+        Xd += V[:, None]
 
     def hydrostatics():
-        lookup(sim._static, y3, y5, 0.0, 0.0)
-    return (per_call(waves, n, runs), per_call(radiation, n, runs),
-            per_call(hydrostatics, n, runs))
+        sim._hydrostatic_terms(y3, y5)
+    out = (per_call(waves, n, runs), per_call(radiation, n, runs),
+           per_call(hydrostatics, n, runs))
+    sim._invalidate_caches()
+    return out
 
 
 def main():
@@ -85,8 +98,10 @@ def main():
     ap.add_argument("database", nargs="?")
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--components", type=int, default=150)
     a = ap.parse_args()
+    warnings.simplefilter("ignore")      # validity = 'warn' (the FMU default) stays on
     db = get_database(a.database)
     U = 0.226 * math.sqrt(db.g * db.length)
     tp = 2 * math.pi / 4.5
@@ -103,27 +118,37 @@ def main():
         sim.step(h)
     at10 = sim.get_state()
     at1000 = dict(at10, time=at10["time"] + 990 * tp)
-    c10, c1000 = [], []
-    for _ in range(3):                    # interleaved: machine noise hits both alike
+    base = Simulator(db, wave_amplitude=0.03, wave_frequency=4.5, forward_speed=U,
+                     mode="quasi_nonlinear")
+    hb = base.max_step_fraction * base.encounter_period
+    c10, c1000, cref, cb = [], [], [], []
+    for _ in range(a.rounds):             # interleaved: machine noise hits all alike
+        cb.append(per_call(lambda: base.step(hb), a.steps, a.runs))
         sim.set_state(at10)
         c10.append(per_call(lambda: sim.step(h), a.steps, a.runs))
         sim.set_state(at1000)
         c1000.append(per_call(lambda: sim.step(h), a.steps, a.runs))
-    c10, c1000 = statistics.median(c10), statistics.median(c1000)
+        sim.set_state(at10)
+        sim.fused_stage = False           # the reference stage (the equations as written)
+        cref.append(per_call(lambda: sim.step(h), a.steps, a.runs))
+        sim.fused_stage = True
+    ratio = statistics.median(x / b for x, b in zip(c10, cb))
+    ratio_ref = statistics.median(r / x for x, r in zip(c10, cref))
+    c10, c1000, cref, cb = (statistics.median(v) for v in (c10, c1000, cref, cb))
     sim.set_state(at10)
     w, r, hy = split(sim, 4 * a.steps, a.runs)
-    base = Simulator(db, wave_amplitude=0.03, wave_frequency=4.5, forward_speed=U,
-                     mode="quasi_nonlinear", validity="ignore")
-    hb = base.max_step_fraction * base.encounter_period
-    cb = per_call(lambda: base.step(hb), a.steps, a.runs)
-    rest = c10 / 4 - w - r
+    rest = c10 / 4 - w / 2 - r - hy
     print(f"one QNL RK4 step, irregular + memory, t = 10 Tp:   {c10:8.1f} us  "
-          f"(goal 150 us; {c10 / cb:.2f} x the regular frequency-domain step)")
+          f"(goal 150 us; {ratio:.2f} x the regular frequency-domain step, median of "
+          f"{a.rounds} interleaved ratios)")
     print(f"one QNL RK4 step, irregular + memory, t = 1000 Tp: {c1000:8.1f} us  "
           f"(ratio t=1000/t=10: {c1000 / c10:.3f})")
-    print(f"baseline: regular wave, frequency-domain radiation step: {cb:8.1f} us")
-    print(f"split per stage (4 per step): waves {w:.1f} us, radiation {r:.1f} us, "
-          f"rest {rest:.1f} us (of which hydrostatic lookup {hy:.1f} us)")
+    print(f"the same step with the reference stage (SeaSimulator._rhs): {cref:8.1f} us "
+          f"(fused stage {ratio_ref:.2f} x faster)")
+    print(f"baseline: regular wave, frequency-domain radiation step:     {cb:8.1f} us")
+    print(f"split per stage (4 per step): waves {w:.1f} us at a new time (2 of the 4 stages; "
+          f"the other 2 reuse it), radiation {r:.1f} us, hydrostatics {hy:.1f} us, rest "
+          f"{rest:.1f} us per stage")
 
 
 if __name__ == "__main__":

@@ -28,6 +28,14 @@ import weakref
 
 import numpy as np
 
+try:            # np.interp without its Python wrapper (the same C function; numpy >= 2 / 1.x)
+    from numpy._core.multiarray import interp as _interp
+except ImportError:  # pragma: no cover
+    try:
+        from numpy.core.multiarray import interp as _interp
+    except ImportError:
+        _interp = np.interp
+
 from .database import SectionDatabase, load_database
 from .excitation import EXCITATION_FORMS
 from .hull_interaction import HULL_INTERACTION
@@ -93,6 +101,10 @@ class SeaSimulator:
                   "max_step_fraction", "point_x", "froude_krylov_form", "validity",
                   "viscous_damping", "viscous_damping_factor", "hull_interaction",
                   "excitation_form", "radiation_speed_terms")
+
+    #: quasi-non-linear stages by :meth:`_rhs_fast` (False: the reference :meth:`_rhs`, the
+    #: equations as written; the same results to round-off, benchmarks/bench_irregular.py)
+    fused_stage = True
 
     def __init__(self, db, sea_state="regular", wave_amplitude=0.03, wave_frequency=5.0,
                  significant_wave_height=0.0, peak_period=1.0, peak_enhancement=3.3,
@@ -324,6 +336,7 @@ class SeaSimulator:
         K = np.stack((w, wx, wx * self.x, e, ex, w - ex, (w - ex) * self.x), axis=1)
         self._ainf_fast = self._with_slopes(self.fit.a_inf[..., None] * K[:, None, :])
         self._tt2 = np.ones(2 * n_x)           # [1, t_0, 1, t_1, ...]: value + t * slope
+        self._zbuf = np.empty((2, n_x, 2 * self._poles.shape[1]))
         st = self._static                      # hydrostatic rows of model.lookup (calm water)
         cols = [Y_NAMES.index(c) for c in ("h3", "h5", "hl", "hq3", "hq5")]
         ny = len(Y_NAMES)
@@ -482,7 +495,8 @@ class SeaSimulator:
         if self._jc is None:
             rows = self._row0 + j
             self._Gw = self._wave_fast.take(rows, axis=0)
-            self._Gm = self._mem_fast.take(rows, axis=0)
+            self._Gm = np.ascontiguousarray(
+                self._mem_fast.take(rows, axis=0).transpose(2, 1, 0, 3))   # (hp, vs, x, p)
             self._Ga = self._ainf_fast.take(rows, axis=0)
             self._jc = j
             self._Rt = None
@@ -491,7 +505,7 @@ class SeaSimulator:
             if idx.size:
                 rows = self._row0[idx] + j[idx]
                 self._Gw[idx] = self._wave_fast.take(rows, axis=0)
-                self._Gm[idx] = self._mem_fast.take(rows, axis=0)
+                self._Gm[:, :, idx] = self._mem_fast.take(rows, axis=0).transpose(2, 1, 0, 3)
                 self._Ga[idx] = self._ainf_fast.take(rows, axis=0)
                 self._jc = j
                 self._Rt = None
@@ -524,14 +538,17 @@ class SeaSimulator:
         d = self.x * y5
         d += dz
         d -= y3
-        u = np.interp(d, self._levels, self._lev_index)
+        u = _interp(d, self._levels, self._lev_index)
         j = np.minimum(u.astype(np.intp), self._levels.size - 2)
         tt2 = self._tt2
         np.subtract(u, j, out=tt2[1::2])
         R, Gm, Ga = self._station_rows(j, cs, t)
         f3, f5 = tt2.dot(R.reshape(tt2.size, 2)).tolist()
-        sm = np.matmul(Gm.reshape(Gm.shape[0], -1, Gm.shape[-1]), X.view(float)[:, :, None])
-        m3, m5 = tt2.dot(sm.reshape(tt2.size, 2)).tolist()
+        z = self._zbuf                  # (X, t X) per station (real view): value + t * slope
+        Xv = X.view(float)
+        z[0] = Xv
+        np.multiply(Xv, tt2[1::2, None], out=z[1])
+        m3, m5 = Gm.reshape(2, -1).dot(z.reshape(-1)).tolist()
         A0, A1, A2, Se, Sex, Sw, Swx = tt2.dot(Ga.reshape(tt2.size, -1)).tolist()
         H3, H5, HL, HQ3, HQ5 = self._hydrostatic_terms(y3, y5)
         V = self._xneg * v5
@@ -632,7 +649,7 @@ class SeaSimulator:
             raise ValueError(f"dt = {dt} s must be positive; allowed range (0, inf) s")
         n = max(1, int(math.ceil(dt / self._hmax - 1e-9)))
         h = dt / n
-        rhs = self._rhs if self.mode == "linear" else self._rhs_fast
+        rhs = self._rhs if self.mode == "linear" or not self.fused_stage else self._rhs_fast
         t0 = self.time
         y3, y5, v3, v5 = self._y
         X = self._X
@@ -654,7 +671,13 @@ class SeaSimulator:
             y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5)
             v3 += h6 * (a1 + 2.0 * (a2 + a3) + a4)
             v5 += h6 * (b1 + 2.0 * (b2 + b3) + b4)
-            X = X + h6 * (K1 + 2.0 * (K2 + K3) + K4)
+            K2 += K3                           # X + h/6 (K1 + 2 (K2 + K3) + K4), in place
+            K2 *= 2.0
+            K2 += K1
+            K2 += K4
+            K2 *= h6
+            K2 += X
+            X = K2
         if not (math.isfinite(y3) and math.isfinite(y5) and math.isfinite(v3)
                 and math.isfinite(v5) and np.all(np.isfinite(X))):
             raise SimulationError(f"non-finite state after the step to t = {t0 + dt:.6g} s")

@@ -283,3 +283,40 @@ def test_gerritsma_beukelman_is_refused_with_the_reason(wigley_db):
     with pytest.raises(ValueError, match="radiation_speed_terms = 'gerritsma_beukelman' is not "
                                          "available with radiation_model = 'memory'.*causal"):
         SeaSimulator(wigley_db, radiation_speed_terms="gerritsma_beukelman")
+
+
+# ------------------------------------------------------------------------------ fused stage
+@pytest.mark.parametrize("options", [
+    {}, {"viscous_damping": "on"}, {"froude_krylov_form": "paper"},
+    {"excitation_form": "no_speed_terms", "hull_interaction": "none"},
+    {"hull_interaction": "speed_dependent", "excitation_form": "relative_motion"}])
+def test_fused_stage_equals_the_reference_stage(wigley_db, options):
+    """The fast quasi-non-linear stage (SeaSimulator._rhs_fast: weights, speed terms and the
+    draught interpolation folded into the tables, rows kept per station, time terms kept per
+    time) = the reference stage (_rhs, the equations as written) to round-off: at random
+    states (1e-12 of the largest value) and along a 4 s JONSWAP run (1e-9 of the motion)."""
+    U = speed(wigley_db, 0.226)
+    kw = dict(sea_state="jonswap", significant_wave_height=0.06, peak_period=1.4,
+              wave_components=80, forward_speed=U, ramp_periods=1, validity="ignore",
+              max_step_fraction=0.15, **options)
+    fast, ref = SeaSimulator(wigley_db, **kw), SeaSimulator(wigley_db, **kw)
+    ref.fused_stage = False
+    rec = []
+    for _ in range(80):
+        fast.step(0.05)
+        ref.step(0.05)
+        rec.append((fast.state, ref.state))
+    a, b = np.array([r[0] for r in rec]), np.array([r[1] for r in rec])
+    assert np.abs(a - b).max(axis=0) == pytest.approx(0.0, abs=1e-9 * np.abs(b).max())
+    assert np.abs(fast.memory_state - ref.memory_state).max() <= 1e-9 * np.abs(
+        ref.memory_state).max()
+    rng = np.random.default_rng(7)
+    for _ in range(6):
+        y = np.array(fast.state) + rng.normal(size=4) * np.array([0.005, 0.01, 0.05, 0.1])
+        X = fast.memory_state * (1 + 0.1 * rng.normal(size=fast.memory_state.shape))
+        t = fast.time + rng.uniform(0.0, 1.0)
+        r = ref._rhs(t, *y, X)
+        f = fast._rhs_fast(t, *y, X)
+        assert f[0] == pytest.approx(r[0], rel=1e-12, abs=1e-12 * abs(r[0]) + 1e-13)
+        assert f[1] == pytest.approx(r[1], rel=1e-12, abs=1e-12 * abs(r[1]) + 1e-13)
+        assert np.abs(f[2] - r[2]).max() <= 1e-12 * np.abs(r[2]).max()
