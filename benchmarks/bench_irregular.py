@@ -74,12 +74,10 @@ def split(sim, n, runs):
         tt2.dot(R.reshape(tt2.size, 2)).tolist()
 
     def radiation():
-        z = sim._zbuf
-        Xv = X.view(float)
-        z[0] = Xv
-        np.multiply(Xv, tt2[1::2, None], out=z[1])
-        sim._Gm.reshape(2, -1).dot(z.reshape(-1)).tolist()
-        tt2.dot(sim._Ga.reshape(tt2.size, -1)).tolist()
+        _, Gm, Ga = sim._station_rows(sim._jc, cs, t)
+        sm = np.matmul(Gm, X.view(float)[:, :, None])
+        tt2.dot(sm.reshape(tt2.size, 2)).tolist()
+        tt2.dot(Ga.reshape(tt2.size, -1)).tolist()
         V = sim._xneg * v5
         V += v3 + sim.forward_speed * y5
         Xd = sim._poles * X

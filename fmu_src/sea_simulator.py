@@ -207,7 +207,7 @@ class SeaSimulator:
         self._poles = f.state_poles
         j, t = self._level_index(self._hull.d_rest)
         self._rad_rest = self._radiation_readout(j, t)
-        if hasattr(self, "_wave_fast"):
+        if hasattr(self, "_fast_rows"):
             self._fast_tables()
 
     def _radiation_readout(self, j, t):
@@ -326,17 +326,20 @@ class SeaSimulator:
         pitch = -wx * (FK + D) + (w - ex) * Dq
         if self._L > 2 * n2:                   # froude_krylov_form "complete"
             pitch = pitch + w * rows[..., 2 * n2:]
-        self._wave_fast = self._with_slopes(np.stack((heave, pitch), axis=2))
+        wave = self._with_slopes(np.stack((heave, pitch), axis=2))
         rho, m = self.fit.readout()
         U = self.forward_speed
         h = np.stack((-w * rho + U * e * m, wx * rho + U * (w - ex) * m), axis=2)
-        self._mem_fast = self._with_slopes(
+        mem = self._with_slopes(
             np.stack((h.real, -h.imag), axis=-1).reshape(h.shape[:3] + (-1,)))
         w, wx, e, ex = wb
         K = np.stack((w, wx, wx * self.x, e, ex, w - ex, (w - ex) * self.x), axis=1)
-        self._ainf_fast = self._with_slopes(self.fit.a_inf[..., None] * K[:, None, :])
+        ainf = self._with_slopes(self.fit.a_inf[..., None] * K[:, None, :])
+        # one row per (station, level): [waves (2, 2, 2n) | a_inf (2, 7) | memory (2, 2, 2(P+1))]
+        rows = [v.reshape(v.shape[0], -1) for v in (wave, ainf, mem)]
+        self._fast_rows = np.ascontiguousarray(np.concatenate(rows, axis=1))
+        self._fast_cols = np.cumsum([0] + [r.shape[1] for r in rows])
         self._tt2 = np.ones(2 * n_x)           # [1, t_0, 1, t_1, ...]: value + t * slope
-        self._zbuf = np.empty((2, n_x, 2 * self._poles.shape[1]))
         st = self._static                      # hydrostatic rows of model.lookup (calm water)
         cols = [Y_NAMES.index(c) for c in ("h3", "h5", "hl", "hq3", "hq5")]
         ny = len(Y_NAMES)
@@ -490,30 +493,23 @@ class SeaSimulator:
 
     def _station_rows(self, j, cs, t):
         """The fast-table rows of every station at level index j (kept per station: only the
-        stations whose level changed are gathered again) and the wave rows times cs (kept per
-        time; always the product of all rows, so the result does not depend on the history)."""
+        stations whose level changed are gathered again): the wave rows times cs (n_x, 4; kept
+        per time, always the product of all rows, so the result does not depend on the
+        history) and views of the memory (n_x, 4, 2(P+1)) and a_inf (n_x, 14) rows."""
         if self._jc is None:
-            rows = self._row0 + j
-            self._Gw = self._wave_fast.take(rows, axis=0)
-            self._Gm = np.ascontiguousarray(
-                self._mem_fast.take(rows, axis=0).transpose(2, 1, 0, 3))   # (hp, vs, x, p)
-            self._Ga = self._ainf_fast.take(rows, axis=0)
+            self._G = self._fast_rows.take(self._row0 + j, axis=0)
             self._jc = j
             self._Rt = None
         elif j.tobytes() != self._jc.tobytes():
             idx = np.flatnonzero(j != self._jc)
-            if idx.size:
-                rows = self._row0[idx] + j[idx]
-                self._Gw[idx] = self._wave_fast.take(rows, axis=0)
-                self._Gm[:, :, idx] = self._mem_fast.take(rows, axis=0).transpose(2, 1, 0, 3)
-                self._Ga[idx] = self._ainf_fast.take(rows, axis=0)
-                self._jc = j
-                self._Rt = None
+            self._G[idx] = self._fast_rows.take(self._row0[idx] + j[idx], axis=0)
+            self._jc = j
+            self._Rt = None
+        G, c = self._G, self._fast_cols
         if self._Rt != t:
-            Gw = self._Gw
-            self._R = Gw.reshape(-1, Gw.shape[-1]).dot(cs)
+            self._R = np.matmul(G[:, :c[1]].reshape(G.shape[0], 4, -1), cs)
             self._Rt = t
-        return self._R, self._Gm, self._Ga
+        return self._R, G[:, c[2]:].reshape(G.shape[0], 4, -1), G[:, c[1]:c[2]]
 
     def _hydrostatic_terms(self, y3, y5):  # eqs. (21)-(23), model.hydrostatic_force_terms
         """(h3, h5, hl, hq3, hq5) at the calm-water draughts of (heave, pitch): the hydrostatic
@@ -544,11 +540,8 @@ class SeaSimulator:
         np.subtract(u, j, out=tt2[1::2])
         R, Gm, Ga = self._station_rows(j, cs, t)
         f3, f5 = tt2.dot(R.reshape(tt2.size, 2)).tolist()
-        z = self._zbuf                  # (X, t X) per station (real view): value + t * slope
-        Xv = X.view(float)
-        z[0] = Xv
-        np.multiply(Xv, tt2[1::2, None], out=z[1])
-        m3, m5 = Gm.reshape(2, -1).dot(z.reshape(-1)).tolist()
+        sm = np.matmul(Gm, X.view(float)[:, :, None])          # (n_x, 4, 1)
+        m3, m5 = tt2.dot(sm.reshape(tt2.size, 2)).tolist()
         A0, A1, A2, Se, Sex, Sw, Swx = tt2.dot(Ga.reshape(tt2.size, -1)).tolist()
         H3, H5, HL, HQ3, HQ5 = self._hydrostatic_terms(y3, y5)
         V = self._xneg * v5
