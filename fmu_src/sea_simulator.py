@@ -497,7 +497,11 @@ class SeaSimulator:
         per time, always the product of all rows, so the result does not depend on the
         history) and views of the memory (n_x, 4, 2(P+1)) and a_inf (n_x, 14) rows."""
         if self._jc is None:
-            self._G = self._fast_rows.take(self._row0 + j, axis=0)
+            G = self._G = self._fast_rows.take(self._row0 + j, axis=0)
+            n, c = G.shape[0], self._fast_cols          # views, valid through row updates
+            self._Gv = (G[:, :c[1]].reshape(n, 4, -1), G[:, c[2]:].reshape(n, 4, -1),
+                        G[:, c[1]:c[2]])
+            self._Rbuf, self._smbuf = np.empty((n, 4)), np.empty((n, 4, 1))
             self._jc = j
             self._Rt = None
         elif j.tobytes() != self._jc.tobytes():
@@ -505,11 +509,11 @@ class SeaSimulator:
             self._G[idx] = self._fast_rows.take(self._row0[idx] + j[idx], axis=0)
             self._jc = j
             self._Rt = None
-        G, c = self._G, self._fast_cols
+        Gw, Gm, Ga = self._Gv
         if self._Rt != t:
-            self._R = np.matmul(G[:, :c[1]].reshape(G.shape[0], 4, -1), cs)
+            np.matmul(Gw, cs, out=self._Rbuf)
             self._Rt = t
-        return self._R, G[:, c[2]:].reshape(G.shape[0], 4, -1), G[:, c[1]:c[2]]
+        return self._Rbuf, Gm, Ga
 
     def _hydrostatic_terms(self, y3, y5):  # eqs. (21)-(23), model.hydrostatic_force_terms
         """(h3, h5, hl, hq3, hq5) at the calm-water draughts of (heave, pitch): the hydrostatic
@@ -540,7 +544,7 @@ class SeaSimulator:
         np.subtract(u, j, out=tt2[1::2])
         R, Gm, Ga = self._station_rows(j, cs, t)
         f3, f5 = tt2.dot(R.reshape(tt2.size, 2)).tolist()
-        sm = np.matmul(Gm, X.view(float)[:, :, None])          # (n_x, 4, 1)
+        sm = np.matmul(Gm, X.view(float)[:, :, None], out=self._smbuf)   # (n_x, 4, 1)
         m3, m5 = tt2.dot(sm.reshape(tt2.size, 2)).tolist()
         A0, A1, A2, Se, Sex, Sw, Swx = tt2.dot(Ga.reshape(tt2.size, -1)).tolist()
         H3, H5, HL, HQ3, HQ5 = self._hydrostatic_terms(y3, y5)
