@@ -52,19 +52,26 @@ def test_modeldescription_has_the_issue_names(small):
     assert names["sea_state"].start == "regular" and names["radiation_model"].start == "frequency"
 
 
-def test_irregular_sea_through_fmpy_equals_the_python_api(small):
+def fmpy_against_the_python_api(small, values, stop_time, names):
+    """simulate_fmu of the FMU against SeaSimulator on the same database: the records of
+    ``names`` equal to 1e-12; returns (fmpy result, the simulator)."""
     path, fmu = small
-    res = simulate_fmu(str(fmu), start_values=SEA, stop_time=4.0, output_interval=0.05,
-                       output=["heave", "pitch", "bow_relative_motion",
-                               "dropped_wave_energy_fraction"])
-    kw = {k: v for k, v in SEA.items() if k != "radiation_model"}
-    sim = SeaSimulator(load_database(path), **kw)
+    res = simulate_fmu(str(fmu), start_values=values, stop_time=stop_time, output_interval=0.05,
+                       output=list(names) + ["dropped_wave_energy_fraction"])
+    sim = SeaSimulator(load_database(path),
+                       **{k: v for k, v in values.items() if k != "radiation_model"})
     ref = [sim.outputs()]
     for _ in range(len(res) - 1):
         sim.step(0.05)
         ref.append(sim.outputs())
-    for name in ("heave", "pitch", "bow_relative_motion"):
+    for name in names:
         np.testing.assert_allclose(res[name], [r[name] for r in ref], rtol=0, atol=1e-12)
+    return res, sim
+
+
+def test_irregular_sea_through_fmpy_equals_the_python_api(small):
+    res, sim = fmpy_against_the_python_api(small, SEA, 4.0,
+                                           ("heave", "pitch", "bow_relative_motion"))
     assert np.ptp(res["heave"]) > 0
     assert res["dropped_wave_energy_fraction"][-1] == pytest.approx(
         sim.sea.dropped_energy_fraction)
@@ -103,16 +110,8 @@ def test_bad_sea_parameters_give_fmi2Error_naming_the_variable(small, tmp_path, 
 def test_fmu_state_of_the_memory_model_restores_bit_identically(small, tmp_path):
     """fmi2GetFMUstate / fmi2SerializeFMUstate hold the memory states: a restored (and a
     deserialized) instance continues exactly like the original."""
-    from fmu_tools import hosts
-    from test_fmu_infrastructure import Logged, open_slave
-    unzipped = hosts.extract_fmu(small[1], tmp_path / "unz")
-    s = open_slave(small[1], unzipped, "state", log=Logged(), init=False)
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    for k, v in SEA.items():
-        setter = (s.setString if isinstance(v, str) else
-                  s.setInteger if isinstance(v, int) else s.setReal)
-        setter([s.vr[k]], [v])
+    from test_fmu_infrastructure import Logged
+    s = _slave(small, tmp_path, SEA, Logged())
     s.exitInitializationMode()
     vr = [s.vr[n] for n in ("heave", "pitch", "bow_relative_motion")]
     t, dt = 0.0, 0.05
@@ -139,6 +138,7 @@ def test_fmu_state_of_the_memory_model_restores_bit_identically(small, tmp_path)
 
 
 def _slave(small, tmp_path, values, log):
+    """An instance of the small FMU in initialization mode with ``values`` set."""
     from fmu_tools import hosts
     from test_fmu_infrastructure import open_slave
     unzipped = hosts.extract_fmu(small[1], tmp_path / "unz")
@@ -158,21 +158,10 @@ OPTIONS = {"viscous_damping": "on", "viscous_damping_factor": 1.5,
 
 
 def test_memory_model_options_through_fmpy_equal_the_python_api(small):
-    """viscous_damping, hull_interaction, excitation_form and validity with radiation_model =
-    'memory' through the real FMU = the Python API (1e-12), and a speed change in the run (the
-    speed_dependent refit) too."""
-    path, fmu = small
-    values = {**SEA, **OPTIONS}
-    res = simulate_fmu(str(fmu), start_values=values, stop_time=3.0, output_interval=0.05,
-                       output=["heave", "pitch", "heave_force_viscous"])
-    kw = {k: v for k, v in values.items() if k != "radiation_model"}
-    sim = SeaSimulator(load_database(path), **kw)
-    ref = [sim.outputs()]
-    for _ in range(len(res) - 1):
-        sim.step(0.05)
-        ref.append(sim.outputs())
-    for name in ("heave", "pitch", "heave_force_viscous"):
-        np.testing.assert_allclose(res[name], [r[name] for r in ref], rtol=0, atol=1e-12)
+    """viscous_damping, hull_interaction = speed_dependent, excitation_form and validity with
+    radiation_model = 'memory' at Fn > 0 through the real FMU = the Python API (1e-12)."""
+    res, _ = fmpy_against_the_python_api(small, {**SEA, **OPTIONS}, 3.0,
+                                         ("heave", "pitch", "heave_force_viscous"))
     assert np.ptp(res["heave_force_viscous"]) > 0
 
 
