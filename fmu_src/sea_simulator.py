@@ -105,6 +105,7 @@ class SeaSimulator:
     #: quasi-non-linear stages by :meth:`_rhs_fast` (False: the reference :meth:`_rhs`, the
     #: equations as written; the same results to round-off, benchmarks/bench_irregular.py)
     fused_stage = True
+    _preparing = False
 
     def __init__(self, db, sea_state="regular", wave_amplitude=0.03, wave_frequency=5.0,
                  significant_wave_height=0.0, peak_period=1.0, peak_enhancement=3.3,
@@ -207,7 +208,7 @@ class SeaSimulator:
         self._poles = f.state_poles
         j, t = self._level_index(self._hull.d_rest)
         self._rad_rest = self._radiation_readout(j, t)
-        if hasattr(self, "_fast_rows"):
+        if hasattr(self, "_fast_rows") and not self._preparing:
             self._fast_tables()
 
     def _radiation_readout(self, j, t):
@@ -247,7 +248,11 @@ class SeaSimulator:
             # hook: blended coefficients refitted at the new speed (same poles: X carries over)
             self.fit = radiation_fit(self.db, self._hull, "speed_dependent", U)
             self._fit_speed = U
-            self._radiation_tables()
+            self._preparing = True             # the fast tables follow at the end
+            try:
+                self._radiation_tables()
+            finally:
+                self._preparing = False
         lo, hi = self._omega_range(U)
         w0 = sea.frequency
         bad = np.flatnonzero((w0 < lo * (1 - 1e-9)) | (w0 > hi * (1 + 1e-9)))
@@ -311,7 +316,12 @@ class SeaSimulator:
           the memory force is Re sum h X (the -int r dx + U [mu]_L, int x r dx - U [x mu]_L +
           U int mu dx of section 13.2);
         * a_inf (2, 7): a_inf times w, wx, wxx, e, ex, w - ex, (w - ex) x.
+
+        Not built in linear mode (the reference stage runs there).
         """
+        self._invalidate_caches()
+        if self.mode == "linear":
+            return
         n = self.we.size
         n2 = 2 * n
         wb = self._wb

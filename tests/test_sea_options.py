@@ -16,7 +16,7 @@ from fmu_src.frequency_domain import linear_raos
 from fmu_src.model import HullModel, Simulator
 from fmu_src.sea_options import radiation_coefficients
 from fmu_src.sea_simulator import SeaSimulator
-from fmu_src.validity import SEA_STATE_STEEPNESS, ModelValidityError, ModelValidityWarning
+from fmu_src.validity import SEA_STATE_STEEPNESS, ModelValidityError
 from fmu_src.viscous_damping import ViscousDamping
 from test_memory_radiation import fitted_database, steady_response, w0_for_encounter
 
