@@ -28,12 +28,30 @@ import weakref
 
 import numpy as np
 
+try:            # np.interp without its Python wrapper (the same C function; numpy >= 2 / 1.x)
+    from numpy._core.multiarray import interp as _interp
+except ImportError:  # pragma: no cover
+    try:
+        from numpy.core.multiarray import interp as _interp
+    except ImportError:
+        _interp = np.interp
+
 from .database import SectionDatabase, load_database
+from .excitation import EXCITATION_FORMS
+from .hull_interaction import HULL_INTERACTION
 from .irregular_excitation import excitation_tables, exciting_forces, station_weight_rows
 from .memory_radiation import fit_database, memory_momentum_rates
 from .model import (MODES, OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError, Simulator,
-                    _check_finite, lookup, ramp_factor, wave_frequency_range, forward_speed_range)
+                    _check_choice, _check_finite, lookup, ramp_factor, wave_frequency_range,
+                    forward_speed_range)
+from .radiation_speed import RADIATION_SPEED_TERMS
+from .sea_options import (GERRITSMA_BEUKELMAN_REASON, MEMORY_RADIATION_SPEED_TERMS,
+                          CrossFlowDrag, component_diffraction, has_speed_terms,
+                          radiation_coefficients, with_candidate_poles)
 from .sea_state import SEA_STATES, make_sea
+from .validity import (BREAKING_STEEPNESS, SEA_STATE_STEEPNESS, ValidityMonitor,
+                       breaking_steepness_problem)
+from .viscous_damping import VISCOUS_DAMPING
 
 __all__ = ["SeaSimulator", "RADIATION_MODELS", "SEA_OUTPUT_NAMES", "radiation_fit"]
 
@@ -42,13 +60,28 @@ SEA_STATE_VERSION = 1
 SEA_OUTPUT_NAMES = OUTPUT_NAMES          # the same names as the regular-wave Simulator
 
 _FITS = weakref.WeakKeyDictionary()
+#: speed_dependent fits kept per database (the most recent speeds)
+_SPEED_FITS_KEPT = 8
 
 
-def radiation_fit(db: SectionDatabase, hull: HullModel):
-    """The memory fit of ``db`` (computed once per database object, at load: ~1.5 s)."""
-    if db not in _FITS:
-        _FITS[db] = fit_database(db, hull.levels, hull._pad)
-    return _FITS[db]
+def radiation_fit(db: SectionDatabase, hull: HullModel, hull_interaction="full",
+                  forward_speed=0.0):
+    """The memory fit of ``db`` (computed once per database object and hull_interaction, at
+    load: 0.1-0.2 s); "speed_dependent": once per forward speed, on the full candidate pole set
+    (fmu_src.sea_options), the last few speeds kept."""
+    fits = _FITS.setdefault(db, {})
+    key = (hull_interaction, float(forward_speed) if hull_interaction == "speed_dependent"
+           else None)
+    if key not in fits:
+        a, b = radiation_coefficients(db, hull, hull_interaction, forward_speed)
+        fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b)
+        if hull_interaction == "speed_dependent":
+            fit = with_candidate_poles(fit, float(db.omega[-1]))
+            old = [k for k in fits if k[0] == "speed_dependent"]
+            for k in old[:max(0, len(old) - _SPEED_FITS_KEPT + 1)]:
+                del fits[k]
+        fits[key] = fit
+    return fits[key]
 
 
 class SeaSimulator:
@@ -65,13 +98,23 @@ class SeaSimulator:
     PARAMETERS = ("sea_state", "wave_amplitude", "wave_frequency", "significant_wave_height",
                   "peak_period", "peak_enhancement", "wave_seed", "wave_components",
                   "wave_table", "forward_speed", "mode", "ramp_periods", "sinkage", "trim",
-                  "max_step_fraction", "point_x", "froude_krylov_form")
+                  "max_step_fraction", "point_x", "froude_krylov_form", "validity",
+                  "viscous_damping", "viscous_damping_factor", "hull_interaction",
+                  "excitation_form", "radiation_speed_terms")
+
+    #: quasi-non-linear stages by :meth:`_rhs_fast` (False: the reference :meth:`_rhs`, the
+    #: equations as written; the same results to round-off, benchmarks/bench_irregular.py)
+    fused_stage = True
+    _preparing = False
 
     def __init__(self, db, sea_state="regular", wave_amplitude=0.03, wave_frequency=5.0,
                  significant_wave_height=0.0, peak_period=1.0, peak_enhancement=3.3,
                  wave_seed=1, wave_components=150, wave_table="", forward_speed=0.0,
                  mode="quasi_nonlinear", ramp_periods=5.0, sinkage=0.0, trim=0.0,
-                 max_step_fraction=0.02, point_x=0.0, froude_krylov_form="complete"):
+                 max_step_fraction=0.02, point_x=0.0, froude_krylov_form="complete",
+                 validity="warn", viscous_damping="off", viscous_damping_factor=1.0,
+                 hull_interaction="full", excitation_form="paper", radiation_speed_terms="stf",
+                 on_validity_warning=None):
         if not isinstance(db, SectionDatabase):
             db = load_database(db)
         self.db = db
@@ -82,6 +125,18 @@ class SeaSimulator:
         if froude_krylov_form not in ("complete", "paper"):
             raise ValueError(f"froude_krylov_form = {froude_krylov_form!r} is not one of "
                              f"('complete', 'paper')")
+        _check_choice("viscous_damping", viscous_damping, VISCOUS_DAMPING)
+        _check_choice("hull_interaction", hull_interaction, HULL_INTERACTION)
+        _check_choice("excitation_form", excitation_form, EXCITATION_FORMS)
+        _check_choice("radiation_speed_terms", radiation_speed_terms, RADIATION_SPEED_TERMS)
+        if radiation_speed_terms not in MEMORY_RADIATION_SPEED_TERMS:
+            raise ValueError(f"radiation_speed_terms = {radiation_speed_terms!r} is not available "
+                             f"with radiation_model = 'memory' (allowed there: "
+                             f"{MEMORY_RADIATION_SPEED_TERMS}): {GERRITSMA_BEUKELMAN_REASON}")
+        vdf = _check_finite("viscous_damping_factor", viscous_damping_factor)
+        if vdf < 0:
+            raise ValueError(f"viscous_damping_factor = {vdf} is outside the allowed range "
+                             f"[0, inf)")
         msf = _check_finite("max_step_fraction", max_step_fraction)
         if not 0 < msf <= 0.5:
             raise ValueError(f"max_step_fraction = {msf} is outside the allowed range (0, 0.5]")
@@ -104,13 +159,19 @@ class SeaSimulator:
             ramp_periods=rp, sinkage=_check_finite("sinkage", sinkage, "m"),
             trim=_check_finite("trim", trim, "rad"), max_step_fraction=msf,
             point_x=_check_finite("point_x", point_x, "m"),
-            froude_krylov_form=froude_krylov_form)
+            froude_krylov_form=froude_krylov_form, validity=validity,
+            viscous_damping=viscous_damping, viscous_damping_factor=vdf,
+            hull_interaction=hull_interaction, excitation_form=excitation_form,
+            radiation_speed_terms=radiation_speed_terms)
+        # validity checks once per step (fmu_src/validity.py), as in the regular Simulator
+        self.validity = ValidityMonitor(validity, on_validity_warning).bind(db)
         p = self.params
         self.mode = mode
         self.point_x = p["point_x"]
         self._hull = hull = HullModel(db, p["sinkage"], p["trim"])
         self.x = hull.x
-        self.fit = radiation_fit(db, hull)
+        self._fit_speed = p["forward_speed"]
+        self.fit = radiation_fit(db, hull, hull_interaction, self._fit_speed)
         self._wb = station_weight_rows(self.x)                 # (4, n_x): w, wx, e, ex
         self._wbuf = np.empty((4, 2 * self.x.size))
         self._wbuf[:, 0::2] = self._wb
@@ -147,6 +208,8 @@ class SeaSimulator:
         self._poles = f.state_poles
         j, t = self._level_index(self._hull.d_rest)
         self._rad_rest = self._radiation_readout(j, t)
+        if hasattr(self, "_fast_rows") and not self._preparing:
+            self._fast_tables()
 
     def _radiation_readout(self, j, t):
         """(a_inf, rho, m) at fractional level index j + t of every station."""
@@ -180,6 +243,16 @@ class SeaSimulator:
         U = self.forward_speed
         g = self.db.g
         sea = self.sea
+        p = self.params
+        if p["hull_interaction"] == "speed_dependent" and U != self._fit_speed:
+            # hook: blended coefficients refitted at the new speed (same poles: X carries over)
+            self.fit = radiation_fit(self.db, self._hull, "speed_dependent", U)
+            self._fit_speed = U
+            self._preparing = True             # the fast tables follow at the end
+            try:
+                self._radiation_tables()
+            finally:
+                self._preparing = False
         lo, hi = self._omega_range(U)
         w0 = sea.frequency
         bad = np.flatnonzero((w0 < lo * (1 - 1e-9)) | (w0 > hi * (1 + 1e-9)))
@@ -192,11 +265,16 @@ class SeaSimulator:
         self.we = sea.encounter_frequency(U, g)
         self._we2 = np.concatenate((self.we, self.we))
         self._amp2 = np.concatenate((sea.amplitude, sea.amplitude))
-        self._uq = np.concatenate((-U / self.we, U / self.we)) * self._amp2
+        self._set_speed_term_vector()
         kx = np.outer(self.x, self.k)
         self._E = np.concatenate((np.cos(kx), -np.sin(kx)), axis=1)       # zeta = E @ cs
+        fd = None
+        if p["hull_interaction"] != "full" or p["excitation_form"] != "paper":
+            # hook: per-component coefficient forms (fmu_src.sea_options), not in the hot path
+            fd = component_diffraction(self.db, self._hull, self.k, self.we, sea.frequency, U,
+                                       p["hull_interaction"], p["excitation_form"])
         rows = excitation_tables(self.db, self._hull._pad, self.x, self.k, self.we,
-                                 self.params["froude_krylov_form"])
+                                 p["froude_krylov_form"], diffraction=fd)
         n_x, n_lev, L = rows.shape
         sl = np.zeros_like(rows)
         sl[:, :-1] = rows[:, 1:] - rows[:, :-1]
@@ -217,6 +295,114 @@ class SeaSimulator:
         self._C = self._hull.restoring_matrix()
         wmax = max(float(self.we.max()), float(np.abs(self._poles).max()) / 2.0)
         self._hmax = self.params["max_step_fraction"] * 2.0 * math.pi / wmax
+        self._drag = None          # hook: viscous cross-flow drag (fmu_src.sea_options)
+        if p["viscous_damping"] == "on":
+            self._drag = CrossFlowDrag(self._hull, U, sea.frequency, self.k,
+                                       p["viscous_damping_factor"])
+        self._steepness_check()
+        self._fast_tables()
+
+    def _fast_tables(self):
+        """Tables of the fast stage (:meth:`_rhs_fast`, quasi-non-linear): the station weights,
+        the speed terms and the linear interpolation along the draught folded into the rows, so a
+        stage needs only the two sums F3, F5 of each part.  Per (station, level) row, value then
+        slope (the next level minus this one):
+
+        * waves (2, 2, 2n): the heave and pitch exciting force per (a cos theta, a sin theta):
+          w (FK + D) + e Dq and -wx (FK + D) + w FKm + (w - ex) Dq, Dq = (q Im D, -q Re D) the
+          speed terms q_j = U/omega_e_j of eqs. 18-20 (0 without them; model.exciting_force_
+          coefficients), FKm the horizontal Froude-Krylov moment ("complete");
+        * memory (2, 2, 2(P+1)): (Re, -Im) of -w rho + U e m and wx rho + U (w - ex) m, so that
+          the memory force is Re sum h X (the -int r dx + U [mu]_L, int x r dx - U [x mu]_L +
+          U int mu dx of section 13.2);
+        * a_inf (2, 7): a_inf times w, wx, wxx, e, ex, w - ex, (w - ex) x.
+
+        Not built in linear mode (the reference stage runs there).
+        """
+        self._invalidate_caches()
+        if self.mode == "linear":
+            return
+        n = self.we.size
+        n2 = 2 * n
+        wb = self._wb
+        w, wx, e, ex = (v[:, None, None] for v in wb)
+        n_x = self.x.size
+        rows = self._wave_table.reshape(n_x, -1, 2, self._L)[:, :, 0]      # values
+        FK, D = rows[..., :n2], rows[..., n2:2 * n2]
+        q = (self.forward_speed / self.we if has_speed_terms(self.params["excitation_form"])
+             else np.zeros(n))
+        Dq = np.concatenate((q * D[..., n:], -q * D[..., :n]), axis=-1)
+        heave = w * (FK + D) + e * Dq
+        pitch = -wx * (FK + D) + (w - ex) * Dq
+        if self._L > 2 * n2:                   # froude_krylov_form "complete"
+            pitch = pitch + w * rows[..., 2 * n2:]
+        wave = self._with_slopes(np.stack((heave, pitch), axis=2))
+        rho, m = self.fit.readout()
+        U = self.forward_speed
+        h = np.stack((-w * rho + U * e * m, wx * rho + U * (w - ex) * m), axis=2)
+        mem = self._with_slopes(
+            np.stack((h.real, -h.imag), axis=-1).reshape(h.shape[:3] + (-1,)))
+        w, wx, e, ex = wb
+        K = np.stack((w, wx, wx * self.x, e, ex, w - ex, (w - ex) * self.x), axis=1)
+        ainf = self._with_slopes(self.fit.a_inf[..., None] * K[:, None, :])
+        # one row per (station, level): [waves (2, 2, 2n) | a_inf (2, 7) | memory (2, 2, 2(P+1))]
+        rows = [v.reshape(v.shape[0], -1) for v in (wave, ainf, mem)]
+        self._fast_rows = np.ascontiguousarray(np.concatenate(rows, axis=1))
+        self._fast_cols = np.cumsum([0] + [r.shape[1] for r in rows])
+        self._tt2 = np.ones(2 * n_x)           # [1, t_0, 1, t_1, ...]: value + t * slope
+        st = self._static                      # hydrostatic rows of model.lookup (calm water)
+        cols = [Y_NAMES.index(c) for c in ("h3", "h5", "hl", "hq3", "hq5")]
+        ny = len(Y_NAMES)
+        self._hs = (np.ascontiguousarray(st.P[n_x:, :3]), st.lo[n_x:].copy(), st.hi[n_x:].copy(),
+                    np.ascontiguousarray(st.table[:, cols + [ny + c for c in cols]]),
+                    np.ones(2 * n_x)) if st.uniform else None
+        self._hs_rest = self._hydrostatic_terms(0.0, 0.0)[:2]   # the same arithmetic: 0 at rest
+        self._xneg = -self.x
+        self._mass, self._inertia = self._hull.mass, self._hull.inertia
+        self._invalidate_caches()
+
+    @staticmethod
+    def _with_slopes(v):
+        """(n_x, n_lev, ...) -> (n_x n_lev, 2, ...) rows of the value and the slope to the next
+        level (0 at the top: clamped)."""
+        sl = np.zeros_like(v)
+        sl[:, :-1] = v[:, 1:] - v[:, :-1]
+        out = np.stack((v, sl), axis=2)
+        return np.ascontiguousarray(out.reshape((-1,) + out.shape[2:]))
+
+    def _set_speed_term_vector(self):
+        """(U/omega_e)(-a, a) of the diffraction speed terms (0 for the forms without them)."""
+        if has_speed_terms(self.params["excitation_form"]):
+            U = self.forward_speed
+            self._uq = np.concatenate((-U / self.we, U / self.we)) * self._amp2
+        else:
+            self._uq = np.zeros_like(self._amp2)
+
+    def _steepness_check(self):
+        """None, or the function giving the steepness message of the sea (fmu_src.validity):
+        regular wave H/lambda > 1/7 (as the Simulator); irregular sea the significant steepness
+        Hs/lambda_p = 2 pi Hs/(g Tp^2) > 1/15 (DNV-RP-C205), Hs = 4 sqrt(m0) for a table."""
+        p, sea, g = self.params, self.sea, self.db.g
+        self._steep = None
+        if p["sea_state"] == "regular":
+            H, lam = 2.0 * p["wave_amplitude"], 2.0 * math.pi / float(self.k[0])
+            if H / lam > BREAKING_STEEPNESS:
+                self._steep = lambda: breaking_steepness_problem(H, lam)
+            return
+        hs = (p["significant_wave_height"] if p["sea_state"] != "table"
+              else 4.0 * math.sqrt(sea.variance))
+        lam = 2.0 * math.pi * g / sea.peak_frequency ** 2 if sea.peak_frequency > 0 else 0.0
+        if lam > 0 and hs / lam > SEA_STATE_STEEPNESS:
+            self._steep = lambda: breaking_steepness_problem(
+                hs, lam, what="the sea state", limit=SEA_STATE_STEEPNESS, limit_text="1/15",
+                symbols=("Hs", "lambda_p"),
+                consequence="a sea state this steep breaks (DNV-RP-C205 limit)")
+
+    def validity_wave(self, t):
+        """For fmu_src.validity: (an upper bound of |zeta| at every station, the elevation at the
+        stations (function), None or the steepness message (function)) at time t."""
+        zeta = self._time_terms(t)[1] - self._hull.d_rest
+        return float(np.abs(zeta).max()), (lambda: zeta), self._steep
 
     # -- parameters -----------------------------------------------------------------------------
     def set_forward_speed(self, forward_speed):
@@ -250,8 +436,9 @@ class SeaSimulator:
             self.params["wave_amplitude"] = amp
             self.sea.amplitude[:] = amp
             self._amp2[:] = amp
-            self._uq = np.concatenate((-self.forward_speed / self.we,
-                                       self.forward_speed / self.we)) * self._amp2
+            self._set_speed_term_vector()
+            self._steepness_check()
+            self._invalidate_caches()
         if frequency is not None and frequency != self.params["wave_frequency"]:
             w0 = _check_finite("wave_frequency", frequency, "rad/s")
             self._hull.check_frequency_and_speed(w0, self.forward_speed)
@@ -287,6 +474,112 @@ class SeaSimulator:
         self._phase0 = np.concatenate((self._theta_ref, self._theta_ref - 0.5 * math.pi))
         n = self._theta_ref.size
         self._swap = np.concatenate((np.arange(n, 2 * n), np.arange(n)))
+        self._invalidate_caches()
+
+    def _invalidate_caches(self):
+        """Forget the kept time terms and gathered rows (after any change of the sea, the
+        phases, the tables or the state)."""
+        self._cache_t = None
+        self._jc = None
+
+    def _time_terms(self, t):
+        """(cs, d_rest + zeta at the stations, the drag's wave velocity or None) at time t, kept
+        for the next call at the same t (RK4 stages 2 and 3; stage 4 and the next stage 1).
+        cs = R (a cos theta, a sin theta) as :meth:`_time_vectors`."""
+        c = self._cache_t
+        if c is not None and c[0] == t:
+            return c[1]
+        cs = self._we2 * (t - self._t_ref)
+        cs += self._phase0
+        np.cos(cs, out=cs)
+        R = self._ramp(t)
+        cs *= self._amp2 if R == 1.0 else self._amp2 * R
+        dz = self._E.dot(cs)
+        dz += self._hull.d_rest
+        terms = (cs, dz, None if self._drag is None else self._drag.W.dot(cs))
+        self._cache_t = (t, terms)
+        self._Rt = None                     # the rows times the time vector: to be recomputed
+        return terms
+
+    def _station_rows(self, j, cs, t):
+        """The fast-table rows of every station at level index j (kept per station: only the
+        stations whose level changed are gathered again): the wave rows times cs (n_x, 4; kept
+        per time, always the product of all rows, so the result does not depend on the
+        history) and views of the memory (n_x, 4, 2(P+1)) and a_inf (n_x, 14) rows."""
+        if self._jc is None:
+            G = self._G = self._fast_rows.take(self._row0 + j, axis=0)
+            n, c = G.shape[0], self._fast_cols          # views, valid through row updates
+            self._Gv = (G[:, :c[1]].reshape(n, 4, -1), G[:, c[2]:].reshape(n, 4, -1),
+                        G[:, c[1]:c[2]])
+            self._Rbuf, self._smbuf = np.empty((n, 4)), np.empty((n, 4, 1))
+            self._jc = j
+            self._Rt = None
+        elif j.tobytes() != self._jc.tobytes():
+            idx = np.flatnonzero(j != self._jc)
+            self._G[idx] = self._fast_rows.take(self._row0[idx] + j[idx], axis=0)
+            self._jc = j
+            self._Rt = None
+        Gw, Gm, Ga = self._Gv
+        if self._Rt != t:
+            np.matmul(Gw, cs, out=self._Rbuf)
+            self._Rt = t
+        return self._Rbuf, Gm, Ga
+
+    def _hydrostatic_terms(self, y3, y5):  # eqs. (21)-(23), model.hydrostatic_force_terms
+        """(h3, h5, hl, hq3, hq5) at the calm-water draughts of (heave, pitch): the hydrostatic
+        rows of :func:`fmu_src.model.lookup` only (uniform fine grid), else lookup itself."""
+        if self._hs is None:
+            return lookup(self._static, y3, y5, 0.0, 0.0)[16:21]
+        P, lo, hi, tab, w2 = self._hs
+        us = P.dot(np.array((1.0, y3, y5)))
+        np.minimum(us, hi, out=us)
+        np.maximum(us, lo, out=us)
+        js = us.astype(np.intp)
+        np.subtract(us, js, out=w2[1::2])
+        return w2.dot(tab.take(js, axis=0).reshape(w2.size, 5)).tolist()
+
+    def _rhs_fast(self, t, y3, y5, v3, v5, X):  # eqs. of _rhs, quasi-non-linear, fused
+        """Accelerations and memory-state derivatives as :meth:`_rhs` (quasi-non-linear mode;
+        the same equations to round-off, tested): the weights folded into the tables
+        (:meth:`_fast_tables`), the rows of a station gathered again only when its level
+        changes, one product with the time vector per time."""
+        cs, dz, wcs = self._time_terms(t)
+        U = self.forward_speed
+        d = self.x * y5
+        d += dz
+        d -= y3
+        u = _interp(d, self._levels, self._lev_index)
+        j = np.minimum(u.astype(np.intp), self._levels.size - 2)
+        tt2 = self._tt2
+        np.subtract(u, j, out=tt2[1::2])
+        R, Gm, Ga = self._station_rows(j, cs, t)
+        f3, f5 = tt2.dot(R.reshape(tt2.size, 2)).tolist()
+        sm = np.matmul(Gm, X.view(float)[:, :, None], out=self._smbuf)   # (n_x, 4, 1)
+        m3, m5 = tt2.dot(sm.reshape(tt2.size, 2)).tolist()
+        A0, A1, A2, Se, Sex, Sw, Swx = tt2.dot(Ga.reshape(tt2.size, -1)).tolist()
+        H3, H5, HL, HQ3, HQ5 = self._hydrostatic_terms(y3, y5)
+        V = self._xneg * v5
+        vu = v3 + U * y5
+        V += vu
+        if wcs is not None:             # hook: quadratic cross-flow drag on v_r = V - w
+            vr = V - wcs
+            g = np.abs(vr)
+            g *= vr
+            fv3, fv5 = self._drag.G.dot(g).tolist()
+        else:
+            fv3 = fv5 = 0.0
+        Xd = self._poles * X
+        Xd += V[:, None]
+        r3 = (f3 + H3 - self._hs_rest[0] + HQ3 * y5 * y5 + self._ext3 + fv3
+              - U * A0 * v5 + U * (vu * Se - v5 * Sex) + m3)
+        r5 = (f5 + H5 - self._hs_rest[1] + (HL + HQ5 * y5) * y5 + self._ext5 + fv5
+              + U * A1 * v5 + U * (vu * Sw - v5 * Swx) + m5)
+        m11 = self._mass + A0
+        m22 = self._inertia + A2
+        det = m11 * m22 - A1 * A1
+        if not det > 0.0:
+            raise SimulationError(f"singular inertia matrix at t = {t:.6g} s (det = {det:.6g})")
+        return (m22 * r3 + A1 * r5) / det, (m11 * r5 + A1 * r3) / det, Xd
 
     def _rhs(self, t, y3, y5, v3, v5, X, detail=False):
         """Accelerations and memory-state derivatives at time t."""
@@ -317,6 +610,10 @@ class SeaSimulator:
             h5 = H5 - self._h5_rest + (HL + HQ5 * y5) * y5
         f3k, f3d, f5k, f5d = exciting_forces(Y, cs, cq)
         V = v3 - x * v5 + U * y5
+        if self._drag is not None:      # hook: quadratic cross-flow drag on v_r = V - w
+            fv3, fv5 = self._drag.force(V, cs)
+        else:
+            fv3 = fv5 = 0.0
         Xd, mu, r = memory_momentum_rates(self._poles, rho, mm, X, V)
         P = ainf * V + mu
         wb = self._wb
@@ -326,8 +623,8 @@ class SeaSimulator:
         wP, eP, exP = wb[0].dot(P), wb[2].dot(P), wb[3].dot(P)
         rad3 = -U * A0 * v5 - wr + U * eP            # radiation force without -A_inf xi''
         rad5 = U * A1 * v5 + wxr - U * exP + U * wP
-        r3 = f3k + f3d + h3 + self._ext3 + rad3
-        r5 = f5k + f5d + h5 + self._ext5 + rad5
+        r3 = f3k + f3d + h3 + self._ext3 + rad3 + fv3
+        r5 = f5k + f5d + h5 + self._ext5 + rad5 + fv5
         m11 = self._hull.mass + A0
         m12 = -A1
         m22 = self._hull.inertia + A2
@@ -346,7 +643,7 @@ class SeaSimulator:
             "pitch_moment_froude_krylov": f5k, "pitch_moment_diffraction": f5d,
             "pitch_moment_hydrostatic": h5, "pitch_moment_external": self._ext5,
             "pitch_moment_radiation": rad5 + A1 * a3 - A2 * a5,
-            "heave_force_viscous": 0.0, "pitch_moment_viscous": 0.0,   # not in the memory model
+            "heave_force_viscous": fv3, "pitch_moment_viscous": fv5,
             "clamped_sections": float(ncl), "clamped_sections_static": float(ncs),
             "ramp": self._ramp(t),
         }
@@ -359,12 +656,15 @@ class SeaSimulator:
             raise ValueError(f"dt = {dt} s must be positive; allowed range (0, inf) s")
         n = max(1, int(math.ceil(dt / self._hmax - 1e-9)))
         h = dt / n
-        rhs = self._rhs
+        rhs = self._rhs if self.mode == "linear" or not self.fused_stage else self._rhs_fast
         t0 = self.time
         y3, y5, v3, v5 = self._y
         X = self._X
+        t_next = t0
         for i in range(n):
-            t = t0 + i * h
+            t = t_next
+            # the end of the sub-step computed as the next one's start (the kept time terms)
+            t_next = t0 + dt if i == n - 1 else t0 + (i + 1) * h
             hh = 0.5 * h
             a1, b1, K1 = rhs(t, y3, y5, v3, v5, X)
             p3, p5, q3, q5 = y3 + hh * v3, y5 + hh * v5, v3 + hh * a1, v5 + hh * b1
@@ -372,16 +672,23 @@ class SeaSimulator:
             r3, r5, s3, s5 = y3 + hh * q3, y5 + hh * q5, v3 + hh * a2, v5 + hh * b2
             a3, b3, K3 = rhs(t + hh, r3, r5, s3, s5, X + hh * K2)
             u3, u5, w3, w5 = y3 + h * s3, y5 + h * s5, v3 + h * a3, v5 + h * b3
-            a4, b4, K4 = rhs(t + h, u3, u5, w3, w5, X + h * K3)
+            a4, b4, K4 = rhs(t_next, u3, u5, w3, w5, X + h * K3)
             h6 = h / 6.0
             y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3)
             y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5)
             v3 += h6 * (a1 + 2.0 * (a2 + a3) + a4)
             v5 += h6 * (b1 + 2.0 * (b2 + b3) + b4)
-            X = X + h6 * (K1 + 2.0 * (K2 + K3) + K4)
+            K2 += K3                           # X + h/6 (K1 + 2 (K2 + K3) + K4), in place
+            K2 *= 2.0
+            K2 += K1
+            K2 += K4
+            K2 *= h6
+            K2 += X
+            X = K2
         if not (math.isfinite(y3) and math.isfinite(y5) and math.isfinite(v3)
                 and math.isfinite(v5) and np.all(np.isfinite(X))):
             raise SimulationError(f"non-finite state after the step to t = {t0 + dt:.6g} s")
+        self.validity.check_step(self, (y3, y5), t0 + dt, None)   # may raise: no commit
         self._y = [y3, y5, v3, v5]
         self._X = X
         self.time = t0 + dt
@@ -403,7 +710,7 @@ class SeaSimulator:
             "state": list(self._y), "memory_re": self._X.real.ravel().tolist(),
             "memory_im": self._X.imag.ravel().tolist(),
             "external_force": [self._ext3, self._ext5], "ramp_duration": self._ramp_duration,
-            "clamp_events": self.clamp_events,
+            "clamp_events": self.clamp_events, "validity": self.validity.get_state(),
         }
 
     def set_state(self, s):
@@ -415,7 +722,7 @@ class SeaSimulator:
             raise ValueError(f"not a SeaSimulator state of version {SEA_STATE_VERSION}")
         try:
             if s["params"] != self.params:
-                self.__init__(self.db, **s["params"])
+                self.__init__(self.db, **s["params"], on_validity_warning=self.validity.on_warning)
             self.time = _check_finite("time", s["time"], "s")
             th = np.array(s["theta_ref"], dtype=float)
             X = np.array(s["memory_re"], float) + 1j * np.array(s["memory_im"], float)
@@ -427,6 +734,8 @@ class SeaSimulator:
             self._ext3, self._ext5 = (float(v) for v in s["external_force"])
             self._ramp_duration = float(s["ramp_duration"])
             self.clamp_events = int(s["clamp_events"])
+            self.validity.set_state(s.get("validity"))
+            self._invalidate_caches()
         except KeyError as exc:
             raise ValueError(f"state dict is missing {exc}") from None
 
