@@ -24,6 +24,11 @@ v = −∂φ0/∂n = iω0 e^{kz} n_z. Sectional quantities (pressure −ρ∂Φ/
 the hull for forces, e^{−iωe t}):
 
     a33 + i b33/ωe = −ρ ∫ φ3 n_z dl,    f_D = −iρωe ∫ φ7 n_z dl,    f_FK = −ρg ∫ e^{kz} n_z dl
+
+Infinite frequency (K → ∞): the free-surface condition becomes φ = 0 on z = 0, G → ln r − ln r₁
+(negative image, no wave part), and (S1) on the body panels alone (no lid: the interior problem
+is then a Dirichlet problem, without eigenvalues) gives a33∞ = −ρ ∫ φ3∞ n_z dl (S3) from the
+same Rankine panel integrals (`_influence`), one extra real N_body × N_body solve.
 """
 from __future__ import annotations
 
@@ -181,6 +186,7 @@ class _Influence:
     nz: np.ndarray
     pot_rankine: np.ndarray         # Σ_mirror ∫(ln r − ln r₁)          (N, N)
     dn_rankine: np.ndarray          # Σ_mirror ∂n ∫(ln r + ln r₁), body rows only (Nb, N)
+    dn_dirichlet: np.ndarray        # Σ_mirror ∂n ∫(ln r − ln r₁), body rows only (K → ∞)
     sources: tuple = field(default_factory=tuple)   # (panels, mirrored panels)
 
 
@@ -192,6 +198,7 @@ def _influence(panels: Panels) -> _Influence:
     sources = (panels, panels.mirrored())
     pot = np.zeros((panels.n, panels.n))
     dn = np.zeros((nb, panels.n))
+    dn_dirichlet = np.zeros((nb, panels.n))
     for src in sources:
         ay, az, by, bz = (a[None, :] for a in (src.ay, src.az, src.by, src.bz))
         i_r, gy_r, gz_r = log_panel_integrals(*F, ay, az, by, bz)
@@ -203,7 +210,8 @@ def _influence(panels: Panels) -> _Influence:
         i_i, gy_i, gz_i = log_panel_integrals(*F, ay, -az, by, -bz)     # image above z = 0
         pot += i_r - i_i
         dn += ny[:nb, None] * (gy_r + gy_i)[:nb] + nz[:nb, None] * (gz_r + gz_i)[:nb]
-    return _Influence(panels, fy, fz, ny, nz, pot, dn, sources)
+        dn_dirichlet += ny[:nb, None] * (gy_r - gy_i)[:nb] + nz[:nb, None] * (gz_r - gz_i)[:nb]
+    return _Influence(panels, fy, fz, ny, nz, pot, dn, dn_dirichlet, sources)
 
 
 def _system(inf: _Influence, K):
@@ -223,6 +231,14 @@ def _system(inf: _Influence, K):
     A[:, nb:] = -K[:, None, None] * pot[:, nb:]
     A[:, nb:, nb:] += 2.0 * np.pi * np.eye(nl)
     return pot, A
+
+
+def infinite_frequency_added_mass(inf: _Influence, rho):  # eq. (S3): K → ∞, φ = 0 on z = 0
+    """a33∞ of the whole section [kg/m]: (S1) with G = ln r − ln r₁ on the body panels only."""
+    nb = inf.panels.n_body
+    sigma = np.linalg.solve(inf.dn_dirichlet[:, :nb] + np.pi * np.eye(nb), inf.nz[:nb])
+    phi = inf.pot_rankine[:nb, :nb] @ sigma
+    return float(-rho * phi @ (2.0 * inf.panels.length[:nb] * inf.nz[:nb]))
 
 
 def _mean_exp(panels: Panels, k):
@@ -250,6 +266,7 @@ class SectionResult:
     diffraction: np.ndarray         # N/m per m, complex (F, Nk)
     diffraction_haskind: np.ndarray  # the same through the heave potential (reciprocity)
     far_field_damping: np.ndarray   # kg/(m s) from the radiated wave amplitude (energy balance)
+    added_mass_infinite: float = 0.0    # kg/m, a33∞ (eq. S3: K → ∞, φ = 0 on z = 0)
     panels: Panels | None = None
 
 
@@ -257,13 +274,14 @@ def _dry(omega, wavenumber):
     F, Nk = len(omega), len(wavenumber)
     z = np.zeros(F)
     return SectionResult(omega, wavenumber, z, z.copy(), np.zeros(Nk), np.zeros((F, Nk), complex),
-                         np.zeros((F, Nk), complex), z.copy(), None)
+                         np.zeros((F, Nk), complex), z.copy(), 0.0, None)
 
 
 def solve_section(y, z, draught, separation, omega, wavenumber=(), rho=1025.0, g=9.81,
                   n_panels=20, n_lid=None, remove_irregular_frequencies=True, far_field=False,
                   extrapolate=True):
-    """Heave added mass and damping, Froude–Krylov and diffraction force of one section.
+    """Heave added mass and damping (and a33∞), Froude–Krylov and diffraction force of one
+    section.
 
     y, z: one demi-hull contour (see `panel_section`); draught: waterline height above the
     baseline; separation: demi-hull centre-plane distance (0: monohull); omega: encounter
@@ -316,11 +334,15 @@ def solve_section(y, z, draught, separation, omega, wavenumber=(), rho=1025.0, g
         w = asymptotic.reshape((-1,) + (1,) * (np.ndim(a) - 1))
         return np.where(w, 2.0 * a - b, a)
 
+    a_inf = fine.added_mass_infinite, coarse.added_mass_infinite
+    a_inf = 2.0 * a_inf[0] - a_inf[1] if abs(a_inf[0] - a_inf[1]) <= 0.05 * a_inf[0] else a_inf[0]
+
     return SectionResult(omega, wavenumber, rich(fine.added_mass, coarse.added_mass),
                          rich(fine.radiation_damping, coarse.radiation_damping),
                          fine.froude_krylov, rich(fine.diffraction, coarse.diffraction),
                          rich(fine.diffraction_haskind, coarse.diffraction_haskind),
-                         rich(fine.far_field_damping, coarse.far_field_damping), fine.panels)
+                         rich(fine.far_field_damping, coarse.far_field_damping), a_inf,
+                         fine.panels)
 
 
 def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_lid, far_field):
@@ -352,7 +374,7 @@ def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_
     ff = (far_field_damping(inf, sigma[:, :, 0], K, omega, rho) if far_field
           else np.full(omega.size, np.nan))
     return SectionResult(omega, wavenumber, c3.real, omega * c3.imag, f_fk, f_d, f_d_h, ff,
-                         panels)
+                         infinite_frequency_added_mass(inf, rho), panels)
 
 
 def far_field_damping(inf: _Influence, sigma, K, omega, rho):
