@@ -19,7 +19,8 @@ from scipy.io import netcdf_file
 from . import __version__
 from .hull import (Hull, Station, froude_krylov_moment, hull_length, is_zero_beam,
                    isolated_demi_hull_contour, section_area, section_centroid_z, waterline_beam)
-from fmu_src.database import VARIABLES   # the schema: one definition, used by the reader too
+# the schema: one definition, used by the reader too
+from fmu_src.database import OPTIONAL_VARIABLES, VARIABLES
 
 from .section import solve_section
 
@@ -68,18 +69,21 @@ def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_o
 def _solve_task(args):
     """One section at one draught (a task of the worker pool): the whole (twin) section and,
     for a catamaran, one isolated demi-hull (times 2: the two demi-hulls without interaction,
-    for hull_interaction = "none" / "speed_dependent")."""
+    for hull_interaction = "none" / "speed_dependent"). Returns (a, b, f_FK, f_D, a_inf) of
+    the whole section, then (a, b, f_D, a_inf) without interaction."""
     y, z, draught, separation, omega, wavenumber, rho, g, n_panels = args
     r = solve_section(y, z, draught, separation, omega, wavenumber, rho=rho, g=g,
                       n_panels=n_panels)
-    out = (r.added_mass, r.radiation_damping, r.froude_krylov, r.diffraction)
+    out = (r.added_mass, r.radiation_damping, r.froude_krylov, r.diffraction,
+           r.added_mass_infinite)
     if separation <= 0.0:
-        return out + (r.added_mass, r.radiation_damping, r.diffraction)
+        return out + (r.added_mass, r.radiation_damping, r.diffraction, r.added_mass_infinite)
     yi, zi = isolated_demi_hull_contour(Station(0.0, y, z))
     # the isolated demi-hull is symmetric: its half is panelled, so n_panels per side as the twin
     iso = solve_section(yi, zi, draught, 0.0, omega, wavenumber, rho=rho, g=g,
                         n_panels=n_panels)
-    return out + (2.0 * iso.added_mass, 2.0 * iso.radiation_damping, 2.0 * iso.diffraction)
+    return out + (2.0 * iso.added_mass, 2.0 * iso.radiation_damping, 2.0 * iso.diffraction,
+                  2.0 * iso.added_mass_infinite)
 
 
 def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = None,
@@ -95,6 +99,8 @@ def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = N
         "added_mass_isolated": np.zeros((nx, nd, nw)),
         "radiation_damping_isolated": np.zeros((nx, nd, nw)),
         "diffraction_isolated": np.zeros((nx, nd, nw, nk), complex),
+        "added_mass_infinite": np.zeros((nx, nd)),
+        "added_mass_infinite_isolated": np.zeros((nx, nd)),
     }
     tasks, where = [], []
     for i, st in enumerate(hull.stations):
@@ -107,7 +113,7 @@ def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = N
     workers = workers or min(2, os.cpu_count() or 1)
     t0 = time.perf_counter()
     results = _map(tasks, workers, progress)
-    for (i, j), (a, b, fk, fd, ai, bi, fdi) in zip(where, results):
+    for (i, j), (a, b, fk, fd, a_inf, ai, bi, fdi, a_inf_i) in zip(where, results):
         data["added_mass"][i, j] = a
         data["radiation_damping"][i, j] = b
         data["froude_krylov"][i, j] = fk
@@ -115,6 +121,8 @@ def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = N
         data["added_mass_isolated"][i, j] = ai
         data["radiation_damping_isolated"][i, j] = bi
         data["diffraction_isolated"][i, j] = fdi
+        data["added_mass_infinite"][i, j] = a_inf
+        data["added_mass_infinite_isolated"][i, j] = a_inf_i
     for name, fn in (("waterline_beam", waterline_beam), ("section_area", section_area),
                      ("section_centroid_z", section_centroid_z)):
         data[name] = np.array([fn(st, grid.draught) for st in hull.stations])
@@ -195,6 +203,10 @@ _UNITS = {
                                 "interaction, real part"),
     "diffraction_isolated_im": ("N/m/m", "diffraction force of the demi-hulls without "
                                 "interaction, imaginary part"),
+    "added_mass_infinite": ("kg/m", "infinite-frequency heave added mass a33inf of the whole "
+                            "section (2D solver with phi = 0 on the free surface)"),
+    "added_mass_infinite_isolated": ("kg/m", "a33inf of the demi-hulls without interaction "
+                                     "(n_hulls x one isolated demi-hull)"),
     "waterline_beam": ("m", "waterline beam of one demi-hull"),
     "section_area": ("m2", "submerged area of one demi-hull"),
     "section_centroid_z": ("m", "height of the centroid of the submerged area above the baseline"),
@@ -222,7 +234,7 @@ def write_database(db: dict, path) -> None:
             v = f.createVariable(axis, "d", (axis,))
             v[:] = db[axis]
             v.units, v.long_name = _UNITS[axis]
-        for name, dims in VARIABLES.items():
+        for name, dims in {**VARIABLES, **OPTIONAL_VARIABLES}.items():
             v = f.createVariable(name, "d", dims)
             v[:] = variables[name]
             v.units, v.long_name = _UNITS[name]

@@ -25,7 +25,11 @@ diffraction_isolated_re/_im (x, draught, omega, k)     f_D without demi-hull int
 waterline_beam         (x, draught)                    Bw of ONE demi-hull
 section_area           (x, draught)                    S of ONE demi-hull
 section_centroid_z     (x, draught)                    centroid height above baseline
+added_mass_infinite    (x, draught)                    a33inf of the whole section (*)
+added_mass_infinite_isolated (x, draught)              a33inf without interaction (*)
 =====================  ==============================  =============================
+
+(*) optional (OPTIONAL_VARIABLES): databases written before they existed load with None there.
 """
 from __future__ import annotations
 
@@ -35,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["DatabaseError", "SectionDatabase", "load_database", "AXES", "VARIABLES",
-           "REQUIRED_ATTRIBUTES"]
+           "OPTIONAL_VARIABLES", "REQUIRED_ATTRIBUTES"]
 
 
 class DatabaseError(ValueError):
@@ -58,6 +62,13 @@ VARIABLES = {
     "waterline_beam": ("x", "draught"),
     "section_area": ("x", "draught"),
     "section_centroid_z": ("x", "draught"),
+}
+
+# variables that older databases do not have: None in SectionDatabase when absent; when
+# present they are validated like the others (finite, and >= 0: added masses)
+OPTIONAL_VARIABLES = {
+    "added_mass_infinite": ("x", "draught"),
+    "added_mass_infinite_isolated": ("x", "draught"),
 }
 
 # attribute -> kind ("float", "int", "str"); the ones the time-domain model needs
@@ -96,6 +107,8 @@ class SectionDatabase:
     waterline_beam: np.ndarray
     section_area: np.ndarray
     section_centroid_z: np.ndarray
+    added_mass_infinite: np.ndarray | None = None           # a33inf (x, draught); None: old file
+    added_mass_infinite_isolated: np.ndarray | None = None  # the same without interaction
     attrs: dict = field(default_factory=dict)
     source: str = "<memory>"
 
@@ -202,6 +215,20 @@ def validate_database(db: SectionDatabase) -> None:
                                 f"{shape}, got shape {got}")
         if not np.all(np.isfinite(a)):
             raise DatabaseError(f"{where}: variable '{name}' has non-finite values")
+    for name, dims in OPTIONAL_VARIABLES.items():
+        a = getattr(db, name)
+        if a is None:
+            continue
+        shape = tuple(sizes[d] for d in dims)
+        if not isinstance(a, np.ndarray) or a.shape != shape:
+            raise DatabaseError(f"{where}: variable '{name}' must have dimensions {dims} = shape "
+                                f"{shape}, got shape {getattr(a, 'shape', None)}")
+        if not np.all(np.isfinite(a)):
+            raise DatabaseError(f"{where}: variable '{name}' has non-finite values")
+        if np.any(a < 0):
+            i, j = np.unravel_index(int(np.argmin(a)), a.shape)
+            raise DatabaseError(f"{where}: variable '{name}' must be >= 0 (an added mass), got "
+                                f"{a[i, j]} at x = {db.x[i]}, draught = {db.draught[j]}")
     for name, kind in REQUIRED_ATTRIBUTES.items():
         if name not in db.attrs:
             raise DatabaseError(f"{where}: missing global attribute '{name}'")
@@ -232,12 +259,15 @@ def load_database(path) -> SectionDatabase:
     try:
         variables = f.variables
         arrays = {}
-        for name in AXES + tuple(VARIABLES):
+        schema = {**VARIABLES, **OPTIONAL_VARIABLES}
+        for name in AXES + tuple(schema):
             if name not in variables:
+                if name in OPTIONAL_VARIABLES:
+                    continue
                 raise DatabaseError(f"{where}: missing variable '{name}'")
             var = variables[name]
             dims = tuple(var.dimensions)
-            want = (name,) if name in AXES else VARIABLES[name]
+            want = (name,) if name in AXES else schema[name]
             data = np.array(var.data, dtype=float, copy=True)
             if dims != want:
                 if sorted(dims) != sorted(want):
@@ -282,4 +312,5 @@ def load_database(path) -> SectionDatabase:
         diffraction_isolated=(arrays["diffraction_isolated_re"]
                               + 1j * arrays["diffraction_isolated_im"]),
         waterline_beam=arrays["waterline_beam"], section_area=arrays["section_area"],
-        section_centroid_z=arrays["section_centroid_z"], attrs=attrs, source=where)
+        section_centroid_z=arrays["section_centroid_z"],
+        **{name: arrays.get(name) for name in OPTIONAL_VARIABLES}, attrs=attrs, source=where)
