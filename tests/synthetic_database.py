@@ -143,7 +143,10 @@ def synthetic_database_arrays(n_stations=21, n_draught=18, omega=None, wavenumbe
     return coords, data, attrs
 
 
-from fmu_src.database import VARIABLES as _DIMS  # noqa: E402  (the schema's one definition)
+# the schema's one definition
+from fmu_src.database import OPTIONAL_VARIABLES, VARIABLES  # noqa: E402
+
+_DIMS = {**VARIABLES, **OPTIONAL_VARIABLES}
 
 
 def write_database_file(path, coords, data, attrs, drop=()):

@@ -9,7 +9,8 @@ import xarray as xr
 from scipy.io import netcdf_file
 
 from database_builder.database import build_database, default_grid, write_database
-from database_builder.hull import section_area, waterline_beam, wigley_catamaran
+from database_builder.hull import (isolated_demi_hull_contour, section_area, waterline_beam,
+                                   wigley_catamaran)
 from database_builder.section import solve_section
 
 NAMES = ["added_mass", "radiation_damping", "froude_krylov", "diffraction_re", "diffraction_im",
@@ -34,6 +35,8 @@ def test_file_is_self_describing_and_readable_by_xarray(small_db):
     assert ds["diffraction_re"].dims == ("x", "draught", "omega", "wavenumber")
     assert ds["froude_krylov"].dims == ("x", "draught", "wavenumber")
     assert ds["waterline_beam"].dims == ("x", "draught")
+    assert ds["added_mass_infinite"].dims == ("x", "draught")
+    assert ds["added_mass_infinite_isolated"].attrs["units"] == "kg/m"
     for name in NAMES + ["x", "draught", "omega", "wavenumber"]:
         assert ds[name].attrs["units"], name
     for attr in ("hull_name", "n_hulls", "separation", "design_draught", "mass", "lcg", "vcg",
@@ -62,6 +65,12 @@ def test_database_entries_equal_the_section_solver_and_hull_hydrostatics(small_d
                       rho=hull.rho, g=hull.g, n_panels=grid.n_panels)
     np.testing.assert_allclose(db["data"]["added_mass"][i, j], r.added_mass, rtol=1e-12)
     np.testing.assert_allclose(db["data"]["diffraction"][i, j], r.diffraction, rtol=1e-12)
+    assert db["data"]["added_mass_infinite"][i, j] == pytest.approx(r.added_mass_infinite,
+                                                                    rel=1e-12)
+    iso = solve_section(*isolated_demi_hull_contour(st), grid.draught[j], 0.0, [1.0], [],
+                        rho=hull.rho, g=hull.g, n_panels=grid.n_panels)
+    assert db["data"]["added_mass_infinite_isolated"][i, j] == pytest.approx(
+        2.0 * iso.added_mass_infinite, rel=1e-12)
     np.testing.assert_allclose(db["data"]["waterline_beam"][i], waterline_beam(st, grid.draught))
     np.testing.assert_allclose(db["data"]["section_area"][i], section_area(st, grid.draught))
     # the zero-beam end stations of the Wigley hull contribute nothing

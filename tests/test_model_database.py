@@ -77,3 +77,33 @@ def test_not_a_netcdf_file(tmp_path):
         load_database(p)
     with pytest.raises(DatabaseError, match="not found"):
         load_database(tmp_path / "missing.nc")
+
+
+def test_infinite_frequency_added_mass_is_optional_and_validated(arrays, tmp_path):
+    """added_mass_infinite(_isolated): None for a file written before they existed (the FMU
+    still loads it); read when present; negative or non-finite values rejected by name."""
+    coords, data, attrs = arrays
+    old = load_database(write_database_file(tmp_path / "old.nc", coords, data, attrs))
+    assert old.added_mass_infinite is None and old.added_mass_infinite_isolated is None
+    a_inf = data["added_mass"][:, :, -1].copy()           # any (x, draught) array >= 0
+    new = dict(data, added_mass_infinite=a_inf, added_mass_infinite_isolated=0.9 * a_inf)
+    db = load_database(write_database_file(tmp_path / "new.nc", coords, new, attrs))
+    assert np.array_equal(db.added_mass_infinite, a_inf)
+    assert np.array_equal(db.added_mass_infinite_isolated, 0.9 * a_inf)
+    for name, value, message in (("added_mass_infinite", -1.0, "must be >= 0"),
+                                 ("added_mass_infinite_isolated", np.nan, "non-finite")):
+        bad = dict(new)
+        bad[name] = a_inf.copy()
+        bad[name][2, 3] = value
+        with pytest.raises(DatabaseError, match=f"'{name}'.*{message}"):
+            load_database(write_database_file(tmp_path / f"{name}.nc", coords, bad, attrs))
+
+
+def test_old_database_without_infinite_frequency_added_mass_runs_in_the_model(arrays, tmp_path):
+    from fmu_src.model import Simulator
+    coords, data, attrs = arrays
+    db = load_database(write_database_file(tmp_path / "old.nc", coords, data, attrs))
+    sim = Simulator(db, wave_amplitude=0.02, wave_frequency=5.0, forward_speed=0.5)
+    for _ in range(20):
+        sim.step(0.01)
+    assert np.all(np.isfinite(sim.state)) and np.any(sim.state != 0.0)
