@@ -379,7 +379,12 @@ def contour_problem(y, z) -> str | None:
     if problem:
         return problem
     if not np.all(y == 0.0):
-        return _intersection_problem(y, z)
+        problem = _intersection_problem(y, z)
+        if problem is None and y[-1] <= y[0]:   # reversed: panelled inside out, silently
+            problem = (f"contour runs from y = {y[0]:.4f} m to y = {y[-1]:.4f} m: it must go "
+                       f"from the inboard deck edge round the keel to the outboard deck edge "
+                       f"(y increases overall)")
+        return problem
     return None
 
 

@@ -301,6 +301,9 @@ BAD_CASES = {
         "z": "[0.4, 0.1, 0.0, 0.1, 0.05, 0.4]"}),
         ["station 1 (x = 0.450 m)", "not single-valued in z",
          "rises between points 2-3 and falls again between points 3-4"]),
+    "reversed_contour": (CAT, stations(0.0, 0.45, 1.0, s1={
+        "symmetric": None, "y": "[0.15, 0.1, 0.0, -0.1, -0.15]", "z": "[0.4, 0.1, 0.0, 0.1, 0.4]"}),
+        ["station 1 (x = 0.450 m)", "y increases overall"]),
     "self_intersecting": (CAT, stations(0.0, 0.45, 1.0, s1={
         "symmetric": None, "y": "[0.2, -0.1, 0.0, 0.1, -0.2]", "z": "[1.0, 0.5, 0.0, 0.5, 1.0]"}),
         ["station 1 (x = 0.450 m)", "contour intersects itself between points 0-1 and 3-4"]),

@@ -207,6 +207,8 @@ def test_bad_contours_are_rejected_with_a_clear_message():
     with pytest.raises(SectionGeometryError, match="not single-valued in z"):
         solve_section([-0.1, -0.1, 0.0, 0.1, 0.1], [0.3, 0.0, 0.1, 0.0, 0.3], 0.1, 0.9, [3.0])
     y, z = semicircle()
+    with pytest.raises(SectionGeometryError, match="y increases overall"):    # reversed order
+        solve_section(y[::-1], z[::-1], 1.0, 0.0, [1.0])
     with pytest.raises(ValueError, match="draught must be finite"):
         solve_section(y, z, np.nan, 0.0, [1.0])
 
