@@ -205,9 +205,11 @@ def validate_database(db: SectionDatabase) -> None:
                             f"baseline), first level is {db.draught[0]}")
     if db.omega[0] <= 0 or db.wavenumber[0] < 0:
         raise DatabaseError(f"{where}: 'omega' must be > 0 and 'wavenumber' >= 0")
-    for name, dims in VARIABLES.items():
+    for name, dims in {**VARIABLES, **OPTIONAL_VARIABLES}.items():
         key = name[:-3] if name.startswith("diffraction") else name
         a = getattr(db, key)
+        if a is None and name in OPTIONAL_VARIABLES:
+            continue                                    # a database written before it existed
         shape = tuple(sizes[d] for d in dims)
         if not isinstance(a, np.ndarray) or a.shape != shape:
             got = getattr(a, "shape", None)
@@ -215,17 +217,7 @@ def validate_database(db: SectionDatabase) -> None:
                                 f"{shape}, got shape {got}")
         if not np.all(np.isfinite(a)):
             raise DatabaseError(f"{where}: variable '{name}' has non-finite values")
-    for name, dims in OPTIONAL_VARIABLES.items():
-        a = getattr(db, name)
-        if a is None:
-            continue
-        shape = tuple(sizes[d] for d in dims)
-        if not isinstance(a, np.ndarray) or a.shape != shape:
-            raise DatabaseError(f"{where}: variable '{name}' must have dimensions {dims} = shape "
-                                f"{shape}, got shape {getattr(a, 'shape', None)}")
-        if not np.all(np.isfinite(a)):
-            raise DatabaseError(f"{where}: variable '{name}' has non-finite values")
-        if np.any(a < 0):
+        if name.startswith("added_mass_infinite") and np.any(a < 0):
             i, j = np.unravel_index(int(np.argmin(a)), a.shape)
             raise DatabaseError(f"{where}: variable '{name}' must be >= 0 (an added mass), got "
                                 f"{a[i, j]} at x = {db.x[i]}, draught = {db.draught[j]}")
