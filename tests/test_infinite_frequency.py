@@ -119,6 +119,23 @@ def test_finite_frequency_added_mass_approaches_a_inf_as_one_over_k():
                                                                   rel=1e-3)
 
 
+def test_twin_section_added_mass_approaches_a_inf_above_the_gap_resonances():
+    """Wigley midship twin section: the 2D gap resonances make a33(K) swing far from a33inf at
+    low KT (|a33/a33inf - 1| > 10 % up to KT = 8 on a 96-point axis), but above them a33
+    approaches a33inf as 1/K as for a monohull. Plain 80-panel solutions (a33 and a33inf on the
+    same panels; the Richardson step is left out because its asymptotic-range test depends on
+    the other frequencies solved with it): a33inf - a33 = 3.8 %, 1.9 % of a33inf at KT = 20, 40
+    (ratio 2.02), the 1/K extrapolation within 0.04 %."""
+    y, z = wigley_midship()
+    T = 0.1875
+    r = solve_section(y, z, T, 0.9, np.sqrt(np.array([20.0, 40.0]) / T * G), [], rho=1000.0,
+                      g=G, n_panels=80, extrapolate=False)
+    gap = r.added_mass_infinite - r.added_mass
+    assert np.all(gap > 0) and gap[0] / gap[1] == pytest.approx(2.0, rel=0.1)
+    assert 2 * r.added_mass[1] - r.added_mass[0] == pytest.approx(r.added_mass_infinite,
+                                                                  rel=2e-3)
+
+
 # ---------------------------------------------------------------------------------------------
 # Kramers-Kronig / Ogilvie: the database's a33(w), b33(w) and a33inf are one causal set
 # ---------------------------------------------------------------------------------------------
