@@ -7,25 +7,31 @@ a_inf satisfy (Ogilvie 1964)
     b33(w) = int_0^inf K cos(w t) dt,      a33(w) = a_inf - (1/w) int_0^inf K sin(w t) dt.
 
 K is fitted, per station and draught level, as a NON-NEGATIVE sum of elementary kernels
-K_k(t) = e^{-sigma_k t} cos(Omega_k t) (:func:`passive_fit`): each has b_k(w) >= 0 (two
-Lorentzians), so the fitted radiation is passive at every frequency and (a, b) are
-Kramers-Kronig consistent by construction; a_inf is the fit's constant.  The kernels kept are
-common to all draughts of a station.  State space: x_k' = p_k x_k + V (p_k = -sigma_k +
-i Omega_k, V the section's vertical velocity), memory force density r = Re sum w_k x_k = int K V,
-memory momentum mu = Re sum (w_k/p_k) x_k.  The states depend only on the history of V, not on
-the draught: in the quasi-non-linear model the memory carries over exactly when the draught
-changes and only the read-out weights (a_inf, w_k) follow the instantaneous draught.
+K_k(t) = (1/Omega_k) d/dt(e^{-sigma_k t} sin Omega_k t) = Re(c_k e^{p_k t}) (:func:`passive_fit`):
+each has b_k(w) >= 0 and b_k(0) = 0, so the fitted radiation is passive at every frequency, has
+the 2D b33(0) = 0, and (a, b) are Kramers-Kronig consistent by construction; a_inf is the
+database's ``added_mass_infinite`` when it has one, else the fit's constant; a_fit(0) is held
+below a Kramers-Kronig bound (:func:`zero_frequency_cap`) instead of following the 2D log growth.
+The kernels kept are common to all draughts of a station.  State space: x_k' = p_k x_k + V
+(p_k = -sigma_k + i Omega_k, V the section's vertical velocity), memory force density
+r = Re sum rho_k x_k = int K V (rho_k = w_k c_k), memory momentum mu = Re sum (rho_k/p_k) x_k
+= int r exactly (b_fit(0) = 0: the integrator state's read-out is 0 to round-off).  The states
+depend only on the history of V, not on the draught: in the quasi-non-linear model the memory
+carries over exactly when the draught changes and only the read-out (a_inf, rho, m) follows
+the instantaneous draught.
 
-* :func:`basis_poles`, :func:`elementary_transforms`  the candidate kernels and their transforms
+* :func:`basis_poles`, :func:`kernel_residues`, :func:`elementary_transforms`  the candidate
+  kernels and their transforms
+* :func:`zero_frequency_cap`  the bound held on a_fit(0)
 * :func:`passive_fit`         NNLS of one section: weights >= 0, a_inf, the samples used
-* :func:`fit_database`        every station and level (at FMU load, 0.1-0.2 s for 21 x 13)
-* :class:`RadiationFit`       fitted a, b, K, b(0) and the state read-out
+* :func:`fit_database`        every station and level (at FMU load, 0.2-0.5 s for 21 x 13)
+* :class:`RadiationFit`       fitted a, b, K, a(0) and the state read-out
 * :func:`retardation_kernel`  K(t) of the database's piecewise-linear b33 (exact per segment)
 * :func:`kernel_transforms`   b(w) = int K cos, a(w) - a_inf = -(1/w) int K sin
 * :func:`memory_momentum_rates` X', mu and r per stage
 
 docs/time_domain.md section 13 derives the forward-speed form f = -(d/dt - U d/dx) P,
-P = a_inf V + mu, and documents the gap-resonance spikes and the b(0) treatment.
+P = a_inf V + mu, and documents the gap-resonance spikes and the low-frequency treatment.
 """
 from __future__ import annotations
 
@@ -34,63 +40,125 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["basis_poles", "elementary_transforms", "passive_fit", "RadiationFit", "fit_database",
-           "retardation_kernel", "kernel_transforms", "memory_momentum_rates"]
+__all__ = ["basis_poles", "kernel_residues", "elementary_transforms", "zero_frequency_cap",
+           "passive_fit", "RadiationFit", "fit_database", "retardation_kernel",
+           "kernel_transforms", "memory_momentum_rates"]
 
-#: a sample whose fit residual exceeds this multiple of the median residual is an unresolved
-#: 2D gap-resonance spike: it is left out of the fit (it cannot be followed by a smooth kernel)
-SPIKE_FACTOR = 8.0
-#: elementary-kernel grid: spacing [rad/s] up to BASIS_FINE_TO, then growing by BASIS_RATIO
-BASIS_SPACING, BASIS_FINE_TO, BASIS_RATIO, BASIS_DAMPING = 0.4, 12.0, 1.06, 0.75
+#: a run of at most SPIKE_RUN consecutive samples whose fit residual exceeds SPIKE_FACTOR x the
+#: median residual is an unresolved 2D gap-resonance feature: left out of the fit
+#: (docs/time_domain.md 13.3; longer runs are data the fit must follow)
+SPIKE_FACTOR, SPIKE_RUN = 8.0, 2
+#: elementary-kernel grid: spacing [rad/s] up to BASIS_FINE_TO, then growing by BASIS_RATIO;
+#: damping sigma = BASIS_DAMPING x the local spacing
+BASIS_SPACING, BASIS_FINE_TO, BASIS_RATIO, BASIS_DAMPING = 0.4, 12.0, 1.06, 0.5
+#: weight of the row a_fit(0) + slack = zero_frequency_cap (in units of the a33 range)
+CAP_WEIGHT = 1.0
 
 
 def basis_poles(omega_max):
-    """Poles p_k = -sigma_k + i Omega_k of the candidate elementary kernels e^{-sigma t}
-    cos(Omega t): Omega_k every BASIS_SPACING rad/s from 0 to BASIS_FINE_TO, then growing by
-    BASIS_RATIO to 1.05 omega_max; sigma_k = BASIS_DAMPING x the local spacing (overlapping
-    Lorentzians in b33)."""
-    om = list(np.arange(0.0, min(BASIS_FINE_TO, 1.05 * omega_max), BASIS_SPACING))
+    """Poles p_k = -sigma_k + i Omega_k of the candidate elementary kernels: Omega_k from
+    BASIS_SPACING/2 every BASIS_SPACING rad/s to BASIS_FINE_TO, then growing by BASIS_RATIO to
+    1.05 omega_max; sigma_k = BASIS_DAMPING x the local spacing (overlapping peaks in b33)."""
+    om = list(np.arange(0.5 * BASIS_SPACING, min(BASIS_FINE_TO, 1.05 * omega_max), BASIS_SPACING))
     while om[-1] < 1.05 * omega_max:
         om.append(om[-1] * BASIS_RATIO)
     om = np.array(om)
     return -BASIS_DAMPING * np.gradient(om) + 1j * om
 
 
+def kernel_residues(poles):
+    """c_k = 1 + i sigma_k/Omega_k: the elementary kernel K_k(t) = Re(c_k e^{p_k t}) =
+    e^{-sigma t}(cos Omega t - (sigma/Omega) sin Omega t) = (1/Omega) d/dt(e^{-sigma t} sin Omega t),
+    whose integral over t (b_k(0)) is 0."""
+    return 1.0 + 1j * (-poles.real / poles.imag)
+
+
 def elementary_transforms(omega, poles):  # Ogilvie: b = int K cos, a - a_inf = -(1/w) int K sin
-    """For K_k(t) = Re e^{p_k t} = e^{-sigma t} cos(Omega t): b_k(w) = int K_k cos(wt) dt >= 0
-    (two Lorentzians) and S_k(w) = int K_k sin(wt) dt, (n_w, P) each."""
+    """For K_k = (1/Omega) d/dt(e^{-sigma t} sin Omega t) (:func:`kernel_residues`), integrating by
+    parts: b_k(w) = int K_k cos(wt) dt = (w/Omega) (sigma/2) [1/(sigma^2 + (w - Omega)^2) -
+    1/(sigma^2 + (w + Omega)^2)] >= 0 for w, Omega >= 0 (|w - Omega| <= w + Omega), b_k(0) = 0,
+    and S_k(w) = int K_k sin(wt) dt = -(w/Omega) int e^{-sigma t} sin(Omega t) cos(wt) dt;
+    (n_w, P) each."""
     w = np.asarray(omega, float)[:, None]
     sig, Om = -poles.real[None, :], poles.imag[None, :]
     dm, dp = w - Om, w + Om
-    b = 0.5 * sig * (1.0 / (sig ** 2 + dm ** 2) + 1.0 / (sig ** 2 + dp ** 2))
-    S = 0.5 * (dm / (sig ** 2 + dm ** 2) + dp / (sig ** 2 + dp ** 2))
+    b = (w / Om) * 0.5 * sig * (1.0 / (sig ** 2 + dm ** 2) - 1.0 / (sig ** 2 + dp ** 2))
+    S = -(w / Om) * 0.5 * (dp / (sig ** 2 + dp ** 2) - dm / (sig ** 2 + dm ** 2))
     return b, S
 
 
-def passive_fit(omega, a, b, poles):
-    """Non-negative weights w_k of the elementary kernels and a_inf >= 0 such that
-    b(w) ~ sum w_k b_k(w) and w a(w) ~ w a_inf - sum w_k S_k(w) (the Cummins kernel's transform
-    K^(w) = b + i w (a_inf - a)), by non-negative least squares: the kernel sum w_k K_k has a
-    non-negative cosine transform for every w, so the fitted radiation is passive (it never
-    gives energy to the hull) and a, b are Kramers-Kronig consistent by construction.  Spikes
-    (SPIKE_FACTOR) are left out.  Returns (weights (P,), a_inf, used (n_w,) bool)."""
+def zero_frequency_cap(omega, a, b, a_inf=None):  # Kramers-Kronig: a(0) = a_inf + (2/pi) int b/w^2
+    """Upper bound imposed on the fit's a(0): the Kramers-Kronig value a_inf + (2/pi) int_0^inf
+    b(w)/w^2 dw of the database's b33 (piecewise linear) above its first frequency w_min,
+    continued below it by b(w_min) (w/w_min)^3 (a damping that vanishes as w -> 0, as the 3D
+    one does, rather than the 2D b ~ w whose a(0) is infinite); a_inf the given one or a33 at
+    the last sample."""
+    w, a, b = (np.asarray(v, float) for v in (omega, a, b))
+    ref = a[-1] if a_inf is None else a_inf
+    w0, w1, b0, b1 = w[:-1], w[1:], b[:-1], b[1:]
+    m = (b1 - b0) / (w1 - w0)
+    above = ((b0 - m * w0) * (1.0 / w0 - 1.0 / w1) + m * np.log(w1 / w0)).sum()
+    return ref + (2.0 / math.pi) * (above + b[0] / (2.0 * w[0]))
+
+
+def isolated_runs(mask, longest):
+    """``mask`` with only its runs of at most ``longest`` consecutive True values kept."""
+    out = np.zeros_like(mask)
+    k = 0
+    while k < mask.size:
+        if mask[k]:
+            e = k
+            while e < mask.size and mask[e]:
+                e += 1
+            if e - k <= longest:
+                out[k:e] = True
+            k = e
+        else:
+            k += 1
+    return out
+
+
+def passive_fit(omega, a, b, poles, a_inf=None):
+    """Non-negative weights w_k of the elementary kernels (and a_inf >= 0 unless given) such
+    that b(w) ~ sum w_k b_k(w) and a(w) ~ a_inf - sum w_k S_k(w)/w (the Cummins kernel's
+    transform K^(w) = b + i w (a_inf - a)), by non-negative least squares with b and a each
+    scaled by its range.  Each b_k >= 0 with b_k(0) = 0: the fit is passive at every w, has
+    b(0) = 0 as the 2D b33, and (a, b) are Kramers-Kronig consistent by construction.  Below
+    the first sample the fit is not left free: a_fit(0) = a_inf + sum w_k/|p_k|^2 is held
+    below :func:`zero_frequency_cap` (one row a_fit(0) + s = cap with a slack s >= 0).  Short
+    runs of outliers (SPIKE_FACTOR, SPIKE_RUN: unresolved gap-resonance samples) are left out.
+    Returns (weights (P,), a_inf, used (n_w,) bool)."""
     from scipy.optimize import nnls
     w = np.asarray(omega, float)
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    fixed = a_inf is not None
     bk, Sk = elementary_transforms(w, poles)
-    A = np.concatenate((np.concatenate((bk, np.zeros((w.size, 1))), axis=1),
-                        np.concatenate((-Sk, w[:, None]), axis=1)))
-    y = np.concatenate((b, w * a))
-    scale = max(float(np.abs(y).max()), 1e-300)
+    sb = max(float(np.abs(b).max()), 1e-300)
+    sa = max(float(np.abs(a - (a[-1] if a_inf is None else a_inf)).max()), 1e-12 * sb)
+    a0 = 0.0 if a_inf is None else a_inf
+    cap_row = 1.0 / np.abs(poles) ** 2
+    A = np.concatenate((bk / sb, -Sk / (w[:, None] * sa)))
+    if not fixed:                                   # the a_inf column
+        A = np.concatenate((A, np.concatenate((np.zeros(w.size), np.full(w.size, 1 / sa)))[:, None]),
+                           axis=1)
+        cap_row = np.append(cap_row, 1.0)
+    A = np.concatenate((np.concatenate((A, np.zeros((A.shape[0], 1))), axis=1),   # slack
+                        CAP_WEIGHT * np.append(cap_row, 1.0)[None, :] / sa))
+    y = np.concatenate((b / sb, (a - a0) / sa,
+                        [CAP_WEIGHT * (zero_frequency_cap(w, a, b, a_inf) - a0) / sa]))
     used = np.ones(w.size, bool)
-    for _ in range(2):
-        m = np.concatenate((used, used))
-        sol, _ = nnls(A[m] / scale, y[m] / scale, maxiter=50 * A.shape[1])
+    for _ in range(3):
+        m = np.append(np.concatenate((used, used)), True)
+        sol, _ = nnls(A[m], y[m], maxiter=50 * A.shape[1])
         res = np.abs(A @ sol - y)
-        res = np.maximum(res[:w.size], res[w.size:])
-        new = res <= SPIKE_FACTOR * max(np.median(res), 1e-12 * scale)
+        res = np.maximum(res[:w.size], res[w.size:2 * w.size])
+        new = ~isolated_runs(res > SPIKE_FACTOR * max(np.median(res), 1e-9), SPIKE_RUN)
         if np.array_equal(new, used):
             break
         used = new
+    sol = sol[:-1]                                  # drop the slack
+    if fixed:
+        return sol, float(a_inf), used
     return sol[:-1], float(sol[-1]), used
 
 
@@ -99,10 +167,11 @@ class RadiationFit:
     """Passive memory fit of every station and draught level of a database.
 
     poles (n_x, P) per station, common to its draughts (the kernels that any of its draughts
-    uses, padded with p = -1 and weight 0); weights (n_x, n_lev, P) >= 0; a_inf
-    (n_x, n_lev); levels (n_lev,) the draught levels (d = 0 added where the database starts
-    above it: all zero there); used (n_x, n_lev, n_omega) the samples in the fit (False: a
-    gap-resonance spike); seconds the fit time."""
+    uses, padded with p = -1 + 1j and weight 0); weights (n_x, n_lev, P) >= 0 of the
+    elementary kernels Re(c_k e^{p_k t}) (:func:`kernel_residues`); a_inf (n_x, n_lev); levels
+    (n_lev,) the draught levels (d = 0 added where the database starts above it: all zero
+    there); used (n_x, n_lev, n_omega) the samples in the fit (False: a gap-resonance feature);
+    a_inf_source "database" (added_mass_infinite) or "fit"; seconds the fit time."""
     poles: np.ndarray
     weights: np.ndarray
     a_inf: np.ndarray
@@ -110,11 +179,7 @@ class RadiationFit:
     omega: np.ndarray
     used: np.ndarray
     seconds: float
-    #: True: mu = int r exactly (the speed terms see the fitted b33 down to w = 0); False
-    #: (default): the speed terms see b33(w) - b33_fit(0), the 2D value b33(0) = 0 (see
-    #: docs/time_domain.md: with b33_fit(0) > 0 a constant V drives mu without bound and the
-    #: U int P dx moment diverges slowly at every speed > 0)
-    integrate_zero_frequency: bool = False
+    a_inf_source: str = "fit"
 
     def coefficients(self, omega=None):
         """Fitted a33(w), b33(w), (n_x, n_lev, n_omega) each."""
@@ -128,25 +193,28 @@ class RadiationFit:
         return a, b
 
     @property
-    def b_zero(self):
-        """b33_fit(w -> 0) = sum w_k sigma_k/|p_k|^2 (n_x, n_lev): the Lorentzians' zero-frequency
-        damping (the 2D value is 0)."""
-        return (self.weights * (-self.poles.real / np.abs(self.poles) ** 2)[:, None, :]).sum(-1)
+    def zero_frequency_added_mass(self):
+        """a33_fit(w -> 0) = a_inf + sum w_k/|p_k|^2 (n_x, n_lev): finite (the 2D value grows
+        like log w); it sets the static Munk-type pitch moment U^2 int a(0) dx at speed."""
+        return self.a_inf + (self.weights / (np.abs(self.poles) ** 2)[:, None, :]).sum(-1)
 
     def kernel(self, t):
-        """Fitted Cummins kernel K(t) = sum w_k e^{-sigma_k t} cos(Omega_k t), (n_x, n_lev, n_t)."""
-        e = np.exp(np.asarray(t, float)[None, :, None] * self.poles[:, None, :]).real
+        """Fitted Cummins kernel K(t) = sum w_k Re(c_k e^{p_k t}), (n_x, n_lev, n_t)."""
+        e = (kernel_residues(self.poles)[:, None, :]
+             * np.exp(np.asarray(t, float)[None, :, None] * self.poles[:, None, :])).real
         return np.einsum("ijp,itp->ijt", self.weights, e)
 
     def readout(self):
         """Per level the read-out coefficients of the memory states X (P kernels + the
-        integrator of V): r = Re sum rho_k X_k, mu = Re sum m_k X_k (n_x, n_lev, P + 1)."""
+        integrator of V): r = Re sum rho_k X_k = int K V, mu = Re sum m_k X_k = int r exactly
+        (d/dt Re(rho X/p) = Re rho X + Re(rho/p) V; the integrator's m cancels the last term,
+        -sum Re(rho_k/p_k) = b_fit(0) = 0 to round-off), (n_x, n_lev, P + 1) each."""
         W = self.weights
-        rho = np.concatenate((W, np.zeros(W.shape[:-1] + (1,))), axis=-1).astype(complex)
-        inv = 1.0 / self.poles[:, None, :]
-        m = np.concatenate((W * inv, np.zeros(W.shape[:-1] + (1,))), axis=-1)
-        if self.integrate_zero_frequency:
-            m[..., -1] = -(W * inv.real).sum(axis=-1)
+        z = np.zeros(W.shape[:-1] + (1,))
+        rho_k = W * kernel_residues(self.poles)[:, None, :]
+        rho = np.concatenate((rho_k, z), axis=-1)
+        mk = rho_k / self.poles[:, None, :]
+        m = np.concatenate((mk, -mk.real.sum(axis=-1, keepdims=True)), axis=-1)
         return rho, m
 
     @property
@@ -155,16 +223,21 @@ class RadiationFit:
         return np.concatenate((self.poles, np.zeros((self.poles.shape[0], 1))), axis=1)
 
 
-def fit_database(db, levels, pad) -> RadiationFit:
+def fit_database(db, levels, pad, added_mass=None, radiation_damping=None) -> RadiationFit:
     """Fit every station and draught of ``db`` (a SectionDatabase) on the draught ``levels``;
-    ``pad`` maps a (n_x, n_draught, ...) array to the levels (HullModel._pad).  The non-negative
-    least squares leave most candidate kernels at weight 0; each station keeps the ones any of
-    its draughts uses."""
+    ``pad`` maps a (n_x, n_draught, ...) array to the levels (HullModel._pad).  ``added_mass``,
+    ``radiation_damping`` (n_x, n_draught, n_omega): the coefficients to fit (default the db's;
+    e.g. the isolated demi-hulls').  a_inf is the database's ``added_mass_infinite`` (station x
+    draught) when it has one, else a fitted constant.  The non-negative least squares leave most
+    candidate kernels at weight 0; each station keeps the ones any of its draughts uses."""
     import time
     t0 = time.perf_counter()
     w = np.asarray(db.omega, dtype=float)
-    a = pad(db.added_mass)
-    b = pad(db.radiation_damping)
+    a = pad(np.asarray(db.added_mass if added_mass is None else added_mass, float))
+    b = pad(np.asarray(db.radiation_damping if radiation_damping is None else radiation_damping,
+                       float))
+    ainf_db = getattr(db, "added_mass_infinite", None)
+    ainf_db = None if ainf_db is None else pad(np.asarray(ainf_db, float))
     n_x, n_lev, n_w = a.shape
     cand = basis_poles(float(w[-1]))
     Wf = np.zeros((n_x, n_lev, cand.size))
@@ -173,16 +246,19 @@ def fit_database(db, levels, pad) -> RadiationFit:
     for i in range(n_x):
         for j in range(n_lev):
             if np.any(a[i, j]) or np.any(b[i, j]):
-                Wf[i, j], ainf[i, j], used[i, j] = passive_fit(w, a[i, j], b[i, j], cand)
+                fixed = None if ainf_db is None else float(ainf_db[i, j])
+                Wf[i, j], ainf[i, j], used[i, j] = passive_fit(w, a[i, j], b[i, j], cand,
+                                                               fixed)
     active = [np.flatnonzero(Wf[i].max(axis=0) > 0) for i in range(n_x)]
     P = max(1, max(k.size for k in active))
-    poles = np.full((n_x, P), -1.0 + 0j)
+    poles = np.full((n_x, P), -1.0 + 1j)
     W = np.zeros((n_x, n_lev, P))
     for i, k in enumerate(active):
         poles[i, :k.size] = cand[k]
         W[i, :, :k.size] = Wf[i][:, k]
     return RadiationFit(poles, W, ainf, np.asarray(levels, float), w, used,
-                        time.perf_counter() - t0)
+                        time.perf_counter() - t0,
+                        "fit" if ainf_db is None else "database")
 
 
 def retardation_kernel(omega, b, t):

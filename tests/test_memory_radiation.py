@@ -24,14 +24,11 @@ def w0_for_encounter(we, U, g):
     return we if U == 0 else (math.sqrt(1 + 4 * U * we / g) - 1) * g / (2 * U)
 
 
-def fitted_database(db, sim, omega=None, minus_b_zero=False):
+def fitted_database(db, sim, omega=None):
     """The database with a33, b33 replaced by the memory fit (optionally on a denser omega
-    axis, the other coefficients linearly interpolated as the frequency domain does; with
-    ``minus_b_zero`` b33 - b33_fit(0), what the forward-speed terms see)."""
+    axis, the other coefficients linearly interpolated as the frequency domain does)."""
     w = db.omega if omega is None else np.asarray(omega, float)
     a, b = sim.fit.coefficients(w)
-    if minus_b_zero:
-        b = b - sim.fit.b_zero[..., None]
     lv = 1 if sim.hull.prepended_zero else 0
     kw = dict(omega=w, added_mass=a[:, lv:], radiation_damping=b[:, lv:])
     if omega is not None:            # every other array with an omega axis: interpolated
@@ -84,6 +81,11 @@ def test_fit_is_passive_and_kramers_kronig_consistent(wigley_db):
     w = np.linspace(0.01, 60, 3000)
     a, b = f.coefficients(w)
     assert b.min() >= 0.0
+    # b_fit(0) = 0 as the 2D b33: b ~ w^2 at w -> 0, and the integrator's read-out (which makes
+    # mu = int r exactly) is -b_fit(0) = 0 to round-off
+    b0 = f.coefficients([1e-4])[1][..., 0]
+    assert np.all(b0 <= 1e-6 * f.coefficients()[1].max(axis=-1) + 1e-300)
+    assert np.abs(f.readout()[1][..., -1]).max() < 1e-12 * f.weights.max()
     # the fit's kernel and (a - a_inf, b) are one Fourier pair (Ogilvie 1964)
     t = np.linspace(0, 80, 16001)
     K = f.kernel(t)[10, 6]
@@ -121,44 +123,22 @@ def test_kernel_of_the_database_gives_back_b33_and_a33(wigley_db):
 
 
 # ------------------------------------------------------------------------------ harmonic
-@pytest.mark.parametrize("fn, k_omega", [(0.0, 9), (0.0, 13), (0.1, 13), (0.226, 13)])
+@pytest.mark.parametrize("fn, k_omega", [(0.0, 9), (0.0, 13), (0.1, 13), (0.226, 13),
+                                         (0.4, 13)])
 def test_time_domain_equals_strip_theory_of_the_fitted_coefficients(wigley_db, fn, k_omega):
-    """The derivation: with mu = int r exactly (integrate_zero_frequency) the memory model's
-    steady state in a regular wave equals eqs. 6-20 (strip_theory_coefficients) with the fitted
-    a33(w_e), b33(w_e) (w_e on a database sample: no interpolation)."""
+    """The derivation: the memory model (mu = int r exactly) in a regular wave has the steady
+    state of eqs. 6-20 (strip_theory_coefficients) with the fitted a33(w_e), b33(w_e) (w_e on a
+    database sample: no interpolation), at zero and forward speed."""
     g = wigley_db.g
     U = fn * math.sqrt(g * wigley_db.length)
     w0 = w0_for_encounter(float(wigley_db.omega[k_omega]), U, g)
     sim = SeaSimulator(wigley_db, wave_amplitude=0.01, wave_frequency=w0, forward_speed=U,
                        mode="linear", ramp_periods=3, max_step_fraction=0.05)
-    sim.fit = dataclasses.replace(sim.fit, integrate_zero_frequency=True)
-    sim._radiation_tables()
     H = steady_response(sim)
     fd = linear_raos(fitted_database(wigley_db, sim), [w0], U)
     ref = np.array([fd.heave[0], fd.pitch[0]])
     err = np.abs(H - ref) / np.abs(ref)
     assert err.max() < 0.005, (H, ref)
-
-
-def test_default_speed_terms_change_the_rao_little(wigley_db):
-    """The default memory model (speed terms with b33 - b33_fit(0), stable) against eqs. 6-20
-    of the fitted coefficients at Fn 0.226: measured 0.1 % / 3.5 % (heave) and 0.7 % / 8.6 %
-    (pitch) of the RAO peak at w_e = 4.89 / 6.84 rad/s (docs/time_domain.md)."""
-    g = wigley_db.g
-    U = 0.226 * math.sqrt(g * wigley_db.length)
-    lo, hi = wave_frequency_range(wigley_db, U)
-    sim = SeaSimulator(wigley_db, wave_amplitude=0.0, forward_speed=U, mode="linear")
-    peak = linear_raos(fitted_database(wigley_db, sim), np.linspace(lo, hi, 150), U)
-    peak = np.array([np.abs(peak.heave).max(), np.abs(peak.pitch).max()])
-    out = []
-    for k in (9, 13):
-        w0 = w0_for_encounter(float(wigley_db.omega[k]), U, g)
-        sim = SeaSimulator(wigley_db, wave_amplitude=0.01, wave_frequency=w0, forward_speed=U,
-                           mode="linear", ramp_periods=3, max_step_fraction=0.05)
-        H = steady_response(sim)
-        fd = linear_raos(fitted_database(wigley_db, sim), [w0], U)
-        out.append(np.abs(H - np.array([fd.heave[0], fd.pitch[0]])) / peak)
-    assert np.max(out) < 0.10, out
 
 
 def test_memory_rao_against_the_database_rao_at_zero_speed(wigley_db):
