@@ -141,23 +141,31 @@ def test_time_domain_equals_strip_theory_of_the_fitted_coefficients(wigley_db, f
     assert err.max() < 0.005, (H, ref)
 
 
-def test_memory_rao_against_the_database_rao_at_zero_speed(wigley_db):
-    """Fit error seen in the RAOs (frequency domain of the fitted coefficients on a fine omega
-    axis vs the database's): measured 2.4 % (heave) and 8.3 % (pitch, at the lightly damped
-    pitch resonance) of the RAO peak at Fn 0; at Fn 0.226 and 0.677 the differences (up to
-    ~80 %) sit at encounter frequencies of the 2D gap-resonance spikes (docs/time_domain.md)."""
+@pytest.mark.parametrize("fn", [0.0, 0.226, 0.677])
+def test_memory_rao_against_the_database_rao(wigley_db, fn):
+    """Issue 9 item 4: memory-model RAO (the frequency domain of the fitted a33, b33: equal to
+    the time-domain steady state, test_time_domain_equals_strip_theory_...) against the
+    database's RAO, at every w0 whose w_e is a database sample (no interpolation; 15 / 28 / 57
+    points at Fn 0 / 0.226 / 0.677), in % of the RAO peak.  Measured (docs/time_domain.md
+    13.6): median 0.7 / 1.3 % (heave / pitch) at Fn 0, 0.6 / 0.4 % at 0.226, 0.0 / 0.0 % at
+    0.677; outside 3.5 <= w_e <= 10.5 rad/s (the first gap resonance, the lightly damped
+    rigid-body resonances and the sloshing spikes) at most 1.5 %; inside up to 12 % (Fn 0, pitch
+    resonance), 63 % (w_e 9.8, gap spike).  The 1 % of the issue is NOT met inside that band."""
+    g = wigley_db.g
+    U = fn * math.sqrt(g * wigley_db.length)
+    lo, hi = wave_frequency_range(wigley_db, U)
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear")
-    wd = np.linspace(wigley_db.omega[0], wigley_db.omega[-1], 300)
-    ref_db = fitted_database(wigley_db, sim, wd)
-    lin_db = dataclasses.replace(
-        ref_db, added_mass=interp1d(wigley_db.omega, wigley_db.added_mass, axis=2)(wd),
-        radiation_damping=interp1d(wigley_db.omega, wigley_db.radiation_damping, axis=2)(wd))
-    lo, hi = wave_frequency_range(wigley_db, 0.0)
-    w0 = np.linspace(lo, hi, 200)
-    r1, r2 = linear_raos(lin_db, w0, 0.0), linear_raos(ref_db, w0, 0.0)
-    e3 = np.abs(r1.heave - r2.heave).max() / np.abs(r1.heave).max()
-    e5 = np.abs(r1.pitch - r2.pitch).max() / np.abs(r1.pitch).max()
-    assert e3 < 0.03 and e5 < 0.09, (e3, e5)
+    we = wigley_db.omega
+    w0 = np.array([w0_for_encounter(float(v), U, g) for v in we])
+    ok = (w0 >= lo) & (w0 <= hi)
+    w0, we = w0[ok], we[ok]
+    r1, r2 = linear_raos(wigley_db, w0, U), linear_raos(fitted_database(wigley_db, sim), w0, U)
+    outside = (we < 3.5) | (we > 10.5)
+    for name in ("heave", "pitch"):
+        h1, h2 = getattr(r1, name), getattr(r2, name)
+        e = np.abs(h1 - h2) / np.abs(h1).max()
+        assert np.median(e) < 0.015, (name, e)
+        assert e[outside].max() < 0.015, (name, we[outside], e[outside])
 
 
 def test_free_decay_at_zero_speed_never_gains_energy(wigley_db):
@@ -178,19 +186,46 @@ def test_free_decay_at_zero_speed_never_gains_energy(wigley_db):
     assert E[-1] < 0.05 * E0                                # and it decays
 
 
-def test_static_pitch_divergence_at_high_speed(wigley_db):
-    """Departure (docs/time_domain.md): at Fn 0.677 the exact time-domain form is unstable (a
-    real positive eigenvalue: the Munk-type moment U^2 int (a_inf + H(0)) dx of the 2D
-    low-frequency added mass exceeds the pitch restoring); at Fn 0.226 it is stable."""
+def test_frozen_linear_system_stable_to_fn_0_4(wigley_db):
+    """Largest real part of the eigenvalues of the frozen linear memory system (exact
+    mu = int r) <= 0 to round-off at Fn 0, 0.226 and 0.4 (the old Lorentzian basis had
+    b_fit(0) > 0 and diverged at every speed with the exact form)."""
     g, L = wigley_db.g, wigley_db.length
-    rates = {}
-    for fn in (0.226, 0.677):             # Fn 0: test_free_decay_at_zero_speed_never_gains_energy
+    for fn in (0.0, 0.226, 0.4):
         sim = SeaSimulator(wigley_db, wave_amplitude=0.0, forward_speed=fn * math.sqrt(g * L),
                            mode="linear")
-        ev = np.linalg.eigvals(sim.state_matrix())
-        rates[fn] = ev[np.argmax(ev.real)]
-    assert rates[0.226].real <= 1e-9
-    assert rates[0.677].real > 0.1 and abs(rates[0.677].imag) < 1e-9
+        assert sim.growth_rate <= 1e-9, (fn, sim.growth_rate)
+
+
+def test_static_pitch_divergence_at_fn_0_677_is_implied_by_the_database(wigley_db):
+    """Departure (docs/time_domain.md 13.3): at Fn 0.677 every passive causal kernel that
+    reproduces the database's b33 on [w_min, w_max] diverges statically.  Kramers-Kronig gives
+    a(0) = a_inf + (2/pi) int_0^inf b/w^2 dw >= (2/pi) int_{w_min}^{w_max} b/w^2 dw (a_inf >= 0,
+    b >= 0); with b_fit(0) = 0 the static stiffness of the frozen system at speed is
+    C - U^2 diag(0, int a(0) dx) (the U^2/w^2 A33^0 term of eq. 12 times w^2), whose
+    determinant is then < 0 at Fn 0.677 (measured: U^2 int a(0) dx / C55 >= 1.73).  The
+    fitted model shows it as a real positive eigenvalue; the frequency-domain RAO has no
+    steady state to compare with in the time domain there."""
+    from fmu_src.memory_radiation import zero_frequency_cap
+    g, L = wigley_db.g, wigley_db.length
+    U = 0.677 * math.sqrt(g * L)
+    sim = SeaSimulator(wigley_db, wave_amplitude=0.0, forward_speed=U, mode="linear")
+    hull = sim.hull
+    j, t = sim._level_index(hull.d_rest)
+    a, b = hull._pad(wigley_db.added_mass), hull._pad(wigley_db.radiation_damping)
+    rows = np.arange(a.shape[0])
+    b_rest = (1 - t)[:, None] * b[rows, j] + t[:, None] * b[rows, j + 1]
+    # the Kramers-Kronig part of zero_frequency_cap above w_min (a_inf = 0, no continuation)
+    w = wigley_db.omega
+    lower = np.array([zero_frequency_cap(w, np.zeros_like(w), bi, 0.0)
+                      - bi[0] / (math.pi * w[0]) for bi in b_rest])
+    C = hull.restoring_matrix()
+    A0 = sim._wb[0] @ lower
+    static = C - U ** 2 * np.array([[0.0, 0.0], [0.0, A0]])
+    assert U ** 2 * A0 / C[1, 1] > 1.0 and np.linalg.det(static) < 0
+    ev = np.linalg.eigvals(sim.state_matrix())
+    top = ev[np.argmax(ev.real)]
+    assert top.real > 0.1 and abs(top.imag) < 1e-9
 
 
 # ------------------------------------------------------------------------------ irregular
@@ -342,3 +377,73 @@ def test_summed_exciting_force_equals_eqs_14_20_of_the_regular_model(wigley_db, 
         F = np.array(c) + 1j * np.array(s)                  # Re F cos + Im F sin
         ref = np.array([L.F_FK[0], L.F_D[0], L.F_FK[1], L.F_D[1]])
         np.testing.assert_allclose(F, ref, rtol=1e-10, atol=1e-9 * np.abs(ref).max())
+
+
+# ------------------------------------------------------------------------------ a_inf, inputs
+def _with_infinite_added_mass(db, values):
+    """A copy of ``db`` with the attribute ``added_mass_infinite`` (station x draught) set."""
+    import copy
+    out = copy.copy(db)
+    object.__setattr__(out, "added_mass_infinite", values)
+    return out
+
+
+def test_fit_takes_a_inf_from_the_database_when_it_has_it(wigley_db):
+    """With ``added_mass_infinite`` in the database the fit uses it (one unknown less): a_inf
+    is exactly the database's, and the fit still reproduces the database's b33 and a33 (median
+    error < 1 % of their ranges, as the free fit).  Here the values given are a33 at the last
+    database frequency (29 rad/s), a stand-in for the solver's a33(inf) of branch issue-9a."""
+    from fmu_src.memory_radiation import fit_database
+    hull = HullModel(wigley_db)
+    given = wigley_db.added_mass[:, :, -1]
+    f = fit_database(_with_infinite_added_mass(wigley_db, given), hull.levels, hull._pad)
+    assert f.a_inf_source == "database"
+    np.testing.assert_array_equal(f.a_inf, hull._pad(given))
+    a, b = f.coefficients()
+    lv = 1 if hull.prepended_zero else 0
+    A, B = wigley_db.added_mass, wigley_db.radiation_damping
+    wet = B.max(axis=-1) > 0
+    ra = np.abs(A - given[..., None]).max(axis=-1)
+    ea = np.abs(a[:, lv:] - A) / np.where(wet, ra, 1.0)[..., None]
+    eb = np.abs(b[:, lv:] - B) / np.where(wet, B.max(axis=-1), 1.0)[..., None]
+    assert np.median(ea[wet]) < 0.01 and np.median(eb[wet]) < 0.01
+    assert np.all(f.weights >= 0)
+    free = fit_database(_with_infinite_added_mass(wigley_db, None), hull.levels, hull._pad)
+    assert free.a_inf_source == "fit"
+
+
+def test_fitted_a_inf_against_the_database_a_inf_kramers_kronig(wigley_db):
+    """When the database holds the 2D solver's a33(inf) (branch issue-9a), the free fit's
+    constant (a Kramers-Kronig estimate from the finite-frequency a33, b33) agrees with it
+    within 3 % at the design draught (the midship section: 1.1 % against the solver at
+    K d = 1000, test_infinite_frequency_added_mass_against_exact_and_the_2d_solver)."""
+    from fmu_src.memory_radiation import fit_database
+    ref = getattr(wigley_db, "added_mass_infinite", None)
+    if ref is None:
+        pytest.skip("this database has no added_mass_infinite")
+    hull = HullModel(wigley_db)
+    free = fit_database(_with_infinite_added_mass(wigley_db, None), hull.levels, hull._pad)
+    jT = int(np.argmin(np.abs(wigley_db.draught - wigley_db.design_draught)))
+    lv = 1 if hull.prepended_zero else 0
+    wet = np.asarray(ref)[:, jT] > 0
+    np.testing.assert_allclose(free.a_inf[wet, jT + lv], np.asarray(ref)[wet, jT], rtol=0.03)
+
+
+def test_fit_database_takes_other_coefficients(wigley_db):
+    """fit_database(db, levels, pad, added_mass=..., radiation_damping=...) fits the arrays
+    given (e.g. the isolated demi-hulls' for hull_interaction) exactly as a database holding
+    them, and they differ from the interacting twin section's fit."""
+    from fmu_src.memory_radiation import fit_database
+    hull = HullModel(wigley_db)
+    iso = dict(added_mass=wigley_db.added_mass_isolated,
+               radiation_damping=wigley_db.radiation_damping_isolated)
+    f1 = fit_database(wigley_db, hull.levels, hull._pad, **iso)
+    f2 = fit_database(dataclasses.replace(wigley_db, **iso), hull.levels, hull._pad)
+    np.testing.assert_array_equal(f1.weights, f2.weights)
+    np.testing.assert_array_equal(f1.a_inf, f2.a_inf)
+    assert not np.allclose(f1.a_inf, radiation_fit_of(wigley_db).a_inf, rtol=1e-3)
+
+
+def radiation_fit_of(db):
+    from fmu_src.sea_simulator import radiation_fit
+    return radiation_fit(db, HullModel(db))
