@@ -68,8 +68,8 @@ def basis_poles(omega_max):
 
 def kernel_residues(poles):
     """c_k = 1 + i sigma_k/Omega_k: the elementary kernel K_k(t) = Re(c_k e^{p_k t}) =
-    e^{-sigma t}(cos Omega t - (sigma/Omega) sin Omega t) = (1/Omega) d/dt(e^{-sigma t} sin Omega t),
-    whose integral over t (b_k(0)) is 0."""
+    e^{-sigma t}(cos Omega t - (sigma/Omega) sin Omega t)
+    = (1/Omega) d/dt(e^{-sigma t} sin Omega t), whose integral over t (b_k(0)) is 0."""
     return 1.0 + 1j * (-poles.real / poles.imag)
 
 
@@ -139,8 +139,8 @@ def passive_fit(omega, a, b, poles, a_inf=None):
     cap_row = 1.0 / np.abs(poles) ** 2
     A = np.concatenate((bk / sb, -Sk / (w[:, None] * sa)))
     if not fixed:                                   # the a_inf column
-        A = np.concatenate((A, np.concatenate((np.zeros(w.size), np.full(w.size, 1 / sa)))[:, None]),
-                           axis=1)
+        col = np.concatenate((np.zeros(w.size), np.full(w.size, 1 / sa)))
+        A = np.concatenate((A, col[:, None]), axis=1)
         cap_row = np.append(cap_row, 1.0)
     A = np.concatenate((np.concatenate((A, np.zeros((A.shape[0], 1))), axis=1),   # slack
                         CAP_WEIGHT * np.append(cap_row, 1.0)[None, :] / sa))
