@@ -67,14 +67,18 @@ _SPEED_FITS_KEPT = 8
 def radiation_fit(db: SectionDatabase, hull: HullModel, hull_interaction="full",
                   forward_speed=0.0):
     """The memory fit of ``db`` (computed once per database object and hull_interaction, at
-    load: 0.1-0.2 s); "speed_dependent": once per forward speed, on the full candidate pole set
+    load: 0.2-0.4 s); "speed_dependent": once per forward speed, on the full candidate pole set
     (fmu_src.sea_options), the last few speeds kept."""
     fits = _FITS.setdefault(db, {})
     key = (hull_interaction, float(forward_speed) if hull_interaction == "speed_dependent"
            else None)
     if key not in fits:
         a, b = radiation_coefficients(db, hull, hull_interaction, forward_speed)
-        fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b)
+        # a_inf of the solver where it belongs to the fitted coefficients (None: fitted)
+        ainf = {"full": db.added_mass_infinite,
+                "none": db.added_mass_infinite_isolated}.get(hull_interaction)
+        fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b,
+                           added_mass_infinite=ainf)
         if hull_interaction == "speed_dependent":
             fit = with_candidate_poles(fit, float(db.omega[-1]))
             old = [k for k in fits if k[0] == "speed_dependent"]
