@@ -58,13 +58,27 @@ def radiation_coefficients(db, hull, hull_interaction, forward_speed):
     """(a33, b33) (n_x, n_draught, n_omega) the memory kernels are fitted to: twin sections
     ("full"), isolated demi-hulls ("none") or their blend with the weight at each omega of the
     database axis at ``forward_speed`` ("speed_dependent")."""
+    return radiation_coefficients_and_infinite(db, hull, hull_interaction, forward_speed)[:2]
+
+
+def radiation_coefficients_and_infinite(db, hull, hull_interaction, forward_speed):
+    """(a33, b33, a33inf): :func:`radiation_coefficients` and the 2D solver's infinite-frequency
+    added mass that belongs to them ((n_x, n_draught) or None where the database has none:
+    then the fit finds a_inf).  "speed_dependent" blends a33inf with the weight at the highest
+    database frequency (so that it equals "full" at U = 0, where every weight is 1)."""
+    a_inf, a_inf_iso = db.added_mass_infinite, db.added_mass_infinite_isolated
     if hull_interaction == "full":
-        return db.added_mass, db.radiation_damping
+        return db.added_mass, db.radiation_damping, a_inf
     w = (interaction_weights(hull, forward_speed, db.omega)
          if hull_interaction == "speed_dependent" else None)
+    if a_inf is None or a_inf_iso is None:
+        ainf = None
+    else:
+        ainf = blend_interaction(hull_interaction, a_inf, a_inf_iso,
+                                 None if w is None else w[:, -1])
     return (blend_interaction(hull_interaction, db.added_mass, db.added_mass_isolated, w),
             blend_interaction(hull_interaction, db.radiation_damping,
-                              db.radiation_damping_isolated, w))
+                              db.radiation_damping_isolated, w), ainf)
 
 
 def with_candidate_poles(fit, omega_max):

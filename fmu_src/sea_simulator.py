@@ -47,7 +47,7 @@ from .model import (MODES, OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError, Si
 from .radiation_speed import RADIATION_SPEED_TERMS
 from .sea_options import (GERRITSMA_BEUKELMAN_REASON, MEMORY_RADIATION_SPEED_TERMS,
                           CrossFlowDrag, component_diffraction, has_speed_terms,
-                          radiation_coefficients, with_candidate_poles)
+                          radiation_coefficients_and_infinite, with_candidate_poles)
 from .sea_state import SEA_STATES, make_sea
 from .validity import (BREAKING_STEEPNESS, SEA_STATE_STEEPNESS, ValidityMonitor,
                        breaking_steepness_problem)
@@ -73,10 +73,8 @@ def radiation_fit(db: SectionDatabase, hull: HullModel, hull_interaction="full",
     key = (hull_interaction, float(forward_speed) if hull_interaction == "speed_dependent"
            else None)
     if key not in fits:
-        a, b = radiation_coefficients(db, hull, hull_interaction, forward_speed)
-        # a_inf of the solver where it belongs to the fitted coefficients (None: fitted)
-        ainf = {"full": db.added_mass_infinite,
-                "none": db.added_mass_infinite_isolated}.get(hull_interaction)
+        a, b, ainf = radiation_coefficients_and_infinite(db, hull, hull_interaction,
+                                                         forward_speed)
         fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b,
                            added_mass_infinite=ainf)
         if hull_interaction == "speed_dependent":
