@@ -62,13 +62,34 @@ NATIVE_VARIABLES = frozenset((
 #: Every other variable must be implemented (check_ported): nothing is silently ignored.
 NOT_YET_NATIVE = frozenset()      # everything up to issues 9 and 10 is ported
 
-#: What the memory model (radiation_model = 'memory', fmu_src/sea_simulator.py) does not have:
-#: CatamaranMotions.model_check_parameters refuses any other value of these variables with
-#: radiation_model = 'memory' (fmi2Error "<name> = '<value>' is not available with
-#: radiation_model = 'memory'; allowed there: '<value>'"), and so does the native FMU, in this
-#: order, from this one table (generated into variables.h as MEMORY_REFUSES).
-MEMORY_MODEL_ONLY = (("viscous_damping", "off"), ("hull_interaction", "full"),
-                     ("excitation_form", "paper"), ("radiation_speed_terms", "stf"))
+#: What the native memory model (radiation_model = 'memory', native/sea_model.c) refuses, in this
+#: order, from this one table (generated into variables.h as MEMORY_REFUSES): (variable, the
+#: only value allowed there, why).  The message is fmi2Error "<name> = '<value>' is not
+#: available with radiation_model = 'memory' (allowed there: ('<value>',)): <why>", the same
+#: text as fmu_src/catamaran_slave.py for what the Python SeaSimulator refuses too
+#: (radiation_speed_terms); the rest are options the pythonfmu FMU has and the native kernel
+#: does not yet have with the memory model (docs/native_fmu.md).
+NOT_PORTED_TO_NATIVE_MEMORY = ("not ported to the native FMU's memory model yet (it needs {what}); "
+                               "the pythonfmu FMU CatamaranMotions.fmu has it")
+MEMORY_MODEL_ONLY = (
+    ("radiation_speed_terms", "stf", None),      # None: fmu_src.sea_options' reason
+    ("viscous_damping", "off", NOT_PORTED_TO_NATIVE_MEMORY.format(
+        what="the cross-flow drag on the summed wave's velocity in the stage")),
+    ("excitation_form", "paper", NOT_PORTED_TO_NATIVE_MEMORY.format(
+        what="the coefficient forms in the per-speed sea excitation tables")),
+    ("hull_interaction", "full", NOT_PORTED_TO_NATIVE_MEMORY.format(
+        what="a second memory fit of the isolated demi-hull coefficients in the resource "
+             "('none') and the NNLS refit of the blend at each speed ('speed_dependent')")),
+)
+
+
+def memory_refusal_reason(name, reason):
+    """The reason text of a MEMORY_MODEL_ONLY entry (None: the Python model's own reason)."""
+    if reason is None:
+        from fmu_src.sea_options import GERRITSMA_BEUKELMAN_REASON  # noqa: PLC0415
+        return {"radiation_speed_terms": GERRITSMA_BEUKELMAN_REASON}[name]
+    return reason
+
 
 #: String variables without choices (free text) the C code stores (catamaran_fmu.c)
 FREE_STRINGS = ("wave_table",)
@@ -250,12 +271,14 @@ def variables_header(variables, guid: str) -> str:
             f"{OUTPUT_NAMES.index(v.name) if v.name in OUTPUT_NAMES else -1}, "
             f"{int(v.name not in NOT_YET_NATIVE)}}},")
     lines += ["};", "", "/* fmu_tools/native.py MEMORY_MODEL_ONLY: with radiation_model = 'memory' "
-              "only these values */", "typedef struct { int vr, allowed; } MemoryRefuses;",
+              "only these values */",
+              "typedef struct { int vr, allowed; const char *reason; } MemoryRefuses;",
               f"#define N_MEMORY_REFUSES {len(MEMORY_MODEL_ONLY)}",
               "static const MemoryRefuses MEMORY_REFUSES[N_MEMORY_REFUSES] = {"]
     by_name = {v.name: v for v in variables}
-    for name, allowed in MEMORY_MODEL_ONLY:
-        lines.append(f"    {{VR_{name}, {by_name[name].choices.index(allowed)}}},")
+    for name, allowed, reason in MEMORY_MODEL_ONLY:
+        lines.append(f"    {{VR_{name}, {by_name[name].choices.index(allowed)}, "
+                     f"{_c_string(memory_refusal_reason(name, reason))}}},")
     lines += ["};", "#endif", ""]
     return "\n".join(lines)
 

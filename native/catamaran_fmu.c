@@ -166,9 +166,9 @@ static int check_parameters(Model *m, char *msg, size_t n) {
         for (i = 0; i < N_MEMORY_REFUSES; i++) {
             int v = MEMORY_REFUSES[i].vr;
             if ((int)m->s.val[v] != MEMORY_REFUSES[i].allowed) {
-                snprintf(msg, n, "%s = '%s' is not available with radiation_model = 'memory'; "
-                         "allowed there: '%s'", VARS[v].name, choice(m, v),
-                         VARS[v].choices[MEMORY_REFUSES[i].allowed]);
+                snprintf(msg, n, "%s = '%s' is not available with radiation_model = 'memory' "
+                         "(allowed there: ('%s',)): %s", VARS[v].name, choice(m, v),
+                         VARS[v].choices[MEMORY_REFUSES[i].allowed], MEMORY_REFUSES[i].reason);
                 return 1;
             }
         }

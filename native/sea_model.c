@@ -670,6 +670,8 @@ int cat_sea_step(CatSea *s, double dt, char *err) {
     h = dt / n;
     for (i = 0; i < n; i++) {
         double t = t0 + i * h, hh = 0.5 * h, h6;
+        /* the sub-step's end as SeaSimulator.step computes it: t0 + (i+1) h, the last t0 + dt */
+        double t_next = i == n - 1 ? t0 + dt : t0 + (i + 1) * h;
         double p3, p5, q3, q5, r3, r5, s3, s5, u3, u5, w3, w5;
         if (rhs(s, t, y3, y5, v3, v5, Xr, Xi, s->Kre[0], s->Kim[0], &o1, err)) return -1;
         p3 = y3 + hh * v3; p5 = y5 + hh * v5; q3 = v3 + hh * o1.a3; q5 = v5 + hh * o1.a5;
@@ -680,7 +682,7 @@ int cat_sea_step(CatSea *s, double dt, char *err) {
         if (rhs(s, t + hh, r3, r5, s3, s5, Sr, Si, s->Kre[2], s->Kim[2], &o3, err)) return -1;
         u3 = y3 + h * s3; u5 = y5 + h * s5; w3 = v3 + h * o3.a3; w5 = v5 + h * o3.a5;
         for (k = 0; k < nX; k++) { Sr[k] = Xr[k] + h * s->Kre[2][k]; Si[k] = Xi[k] + h * s->Kim[2][k]; }
-        if (rhs(s, t + h, u3, u5, w3, w5, Sr, Si, s->Kre[3], s->Kim[3], &o4, err)) return -1;
+        if (rhs(s, t_next, u3, u5, w3, w5, Sr, Si, s->Kre[3], s->Kim[3], &o4, err)) return -1;
         h6 = h / 6.0;
         y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3);
         y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5);

@@ -1103,8 +1103,9 @@ SEA_BAD = [
     ({"peak_enhancement": 30.0}, "peak_enhancement = 30.0 is outside"),
     ({"wave_seed": -3}, "wave_seed = -3 is outside"),
     ({"radiation_model": "frequency"}, "irregular seas need radiation_model = 'memory'"),
-    ({"viscous_damping": "on"}, "viscous_damping = 'on' is not available"),
-    ({"excitation_form": "zero_speed"}, "excitation_form = 'zero_speed' is not available"),
+    ({"radiation_speed_terms": "gerritsma_beukelman"},
+     "radiation_speed_terms = 'gerritsma_beukelman' is not available with radiation_model = "
+     "'memory' (allowed there: ('stf',)): the modified strip theory"),
     ({"forward_speed": 40.0}, "forward_speed = 40.0 m/s is outside"),
     ({"sea_state": "table", "wave_table": "/nonexistent/waves.txt"}, "is not a readable file"),
     ({"sea_state": "table", "wave_table": "OUTSIDE"}, "component(s) outside the database"),
@@ -1125,26 +1126,54 @@ def test_bad_sea_parameters_same_status_and_message(fmus, work, bad, expected):
     params = dict({"sea_state": "jonswap", "radiation_model": "memory",
                    "significant_wave_height": 0.05, "peak_period": 1.4}, **bad)
 
-    def run(which):
-        log = Logged()
-        s = open_slave(fmus[which], fmus["unzipped"][which], "bad_sea", log=log, init=False)
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        statuses = []
-        for k, v in params.items():
-            setter = (s.setString if isinstance(v, str) else
-                      s.setInteger if isinstance(v, int) else s.setReal)
-            statuses.append(status_of(setter, [s.vr[k]], [v]))
-        statuses += [status_of(s.exitInitializationMode), status_of(s.doStep, 0.0, 0.01)]
-        outputs = s.getReal([s.vr[k] for k in REAL_OUTPUTS])
-        s.freeInstance()
-        return statuses, log.errors(), outputs
-    (st_n, msg_n, out_n), (st_p, msg_p, _) = run("native"), run("python")
+    (st_n, msg_n, out_n), (st_p, msg_p, _) = (run_initialisation(fmus, w, params)
+                                              for w in ("native", "python"))
     print("\n" + "\n".join(msg_n))
     assert st_n == st_p and 3 in st_n
     assert msg_n == msg_p
     assert any(expected in m for m in msg_n), msg_n
     assert all(math.isfinite(x) for x in out_n)
+
+
+def run_initialisation(fmus, which, params):
+    """Statuses of setting ``params``, exitInitializationMode and one doStep; the error
+    messages; the outputs after them."""
+    log = Logged()
+    s = open_slave(fmus[which], fmus["unzipped"][which], "bad_sea", log=log, init=False)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    statuses = []
+    for k, v in params.items():
+        setter = (s.setString if isinstance(v, str) else
+                  s.setInteger if isinstance(v, int) else s.setReal)
+        statuses.append(status_of(setter, [s.vr[k]], [v]))
+    statuses += [status_of(s.exitInitializationMode), status_of(s.doStep, 0.0, 0.01)]
+    outputs = s.getReal([s.vr[k] for k in REAL_OUTPUTS])
+    s.freeInstance()
+    return statuses, log.errors(), outputs
+
+
+@pytest.mark.parametrize("entry", native.MEMORY_MODEL_ONLY, ids=lambda e: e[0])
+def test_memory_model_only_refused_by_native_naming_why(fmus, entry):
+    """What the native memory model does not have (fmu_tools/native.py MEMORY_MODEL_ONLY) is
+    refused at initialisation with the variable, its value, the allowed one and the reason --
+    never silently ignored; where the Python SeaSimulator refuses it too (reason None), with its
+    status and message, else the pythonfmu FMU runs it."""
+    from fmu_src.catamaran_slave import VARIABLES  # noqa: PLC0415
+    name, allowed, reason = entry
+    value = [c for c in {v.name: v for v in VARIABLES}[name].choices if c != allowed][-1]
+    params = {"sea_state": "jonswap", "radiation_model": "memory",
+              "significant_wave_height": 0.05, "peak_period": 1.4, name: value}
+    st_n, msg_n, _ = run_initialisation(fmus, "native", params)
+    st_p, msg_p, _ = run_initialisation(fmus, "python", params)
+    assert st_n[-2] == 3, (st_n, msg_n)
+    why = native.memory_refusal_reason(name, reason)
+    assert (f"{name} = '{value}' is not available with radiation_model = 'memory' (allowed "
+            f"there: ('{allowed}',)): {why}") in msg_n[0]
+    if reason is None:
+        assert (st_n, msg_n) == (st_p, msg_p)
+    else:
+        assert "not ported to the native FMU" in why and set(st_p) == {0}, (st_p, msg_p)
 
 
 def test_sea_kernel_components_and_rng_equal_numpy(database, work):
