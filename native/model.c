@@ -764,6 +764,19 @@ static void blend_interaction(int form, double w, const double iso[4], double *s
     }
 }
 
+/* numpy.gradient(a, x) at station i (second order inside, first order at the ends) from the
+ * values a3 = (a[i-1], a[i], a[i+1]) (the missing ones at the ends unused) */
+double cat_gradient_x(const double *x, int nx, int i, const double a3[3]) {
+    if (nx < 2) return 0.0;
+    if (i == 0) return (a3[2] - a3[1]) / (x[1] - x[0]);
+    if (i == nx - 1) return (a3[1] - a3[0]) / (x[i] - x[i - 1]);
+    {
+        double h0 = x[i] - x[i - 1], h1 = x[i + 1] - x[i];
+        return (h0 * h0 * a3[2] - h1 * h1 * a3[0] + (h1 * h1 - h0 * h0) * a3[1])
+               / (h0 * h1 * (h0 + h1));
+    }
+}
+
 /* fmu_src/excitation.py relative_motion_diffraction (Gerritsma & Beukelman 1967): per station
  * and database level f_D = (-w0^2 a33 - i w0 (b33 - U da33/dx)) zeta*, zeta* = f_FK / (rho g
  * n Bw); da33/dx as numpy.gradient along x (second order inside, first order at the ends);
@@ -781,15 +794,11 @@ static void relative_motion_diffraction(const CatHull *h, double *lv, double U, 
             const double *a = lv + WR_A * nl + p;           /* a33 at this level, station i */
             double ax, B = db->n_hulls * db->waterline_beam[(size_t)i * nd + j], zeta;
             double *v = lv + (size_t)i * st;
-            if (nx < 2) ax = 0.0;
-            else if (i == 0) ax = (a[st] - a[0]) / (h->x[1] - h->x[0]);
-            else if (i == nx - 1)
-                ax = (a[(size_t)i * st] - a[(size_t)(i - 1) * st]) / (h->x[i] - h->x[i - 1]);
-            else {
-                double h0 = h->x[i] - h->x[i - 1], h1 = h->x[i + 1] - h->x[i];
-                ax = (h0 * h0 * a[(size_t)(i + 1) * st] - h1 * h1 * a[(size_t)(i - 1) * st]
-                      + (h1 * h1 - h0 * h0) * a[(size_t)i * st]) / (h0 * h1 * (h0 + h1));
-            }
+            double a3[3];
+            a3[0] = i > 0 ? a[(size_t)(i - 1) * st] : 0.0;
+            a3[1] = a[(size_t)i * st];
+            a3[2] = i < nx - 1 ? a[(size_t)(i + 1) * st] : 0.0;
+            ax = cat_gradient_x(h->x, nx, i, a3);
             zeta = db->waterline_beam[(size_t)i * nd + j] > 1e-9 * (bmax > 0 ? bmax : 1e-300)
                    ? v[WR_FK * nl + p] / (rg * B) : 0.0;
             v[WR_FDRE * nl + p] = -w0 * w0 * v[WR_A * nl + p] * zeta;

@@ -186,4 +186,7 @@ double cat_sim_ramp(const CatSimulator *s, double t);
 /* Python repr() of a float (shortest round-trip digits), for messages identical to Python's */
 void cat_repr(double v, char *buf, size_t n);
 
+/* numpy.gradient(a, x) at station i from a3 = (a[i-1], a[i], a[i+1]) (model.c) */
+double cat_gradient_x(const double *x, int nx, int i, const double a3[3]);
+
 #endif

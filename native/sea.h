@@ -33,6 +33,7 @@ int cat_regular_component(double amplitude, double frequency, CatWaves *w);
 /* SeaSimulator parameters (its keyword arguments) */
 typedef struct {
     int sea_state, mode, froude_krylov_form;
+    int excitation_form;            /* CAT_EXC_* (fmu_src/sea_options.py component_diffraction) */
     double wave_amplitude, wave_frequency, significant_wave_height, peak_period;
     double peak_enhancement;
     long long wave_seed;
@@ -70,8 +71,10 @@ typedef struct {
     double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
     double *wave;                   /* (n_x * n_lv, L) rows (excitation_tables) */
     double *Y_rest;                 /* (4, L) */
-    int *axis_index;                /* per component: wavenumber j0, j1, omega i0, i1 */
-    double *axis_weight;            /* per component: tk, tw */
+    int *axis_index;                /* per component: wavenumber j0, j1, omega_e i0, i1, f_D's
+                                     * omega i0, i1 */
+    double *axis_weight;            /* per component: tk, tw (omega_e), tw (f_D) */
+    double beam_max;                /* largest waterline beam (relative_motion) */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, C[4];
     /* state */
     CatSeaState st;

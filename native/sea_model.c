@@ -134,6 +134,71 @@ static void free_speed(CatSea *s) {
     if (s->have_stat) { cat_tables_free(&s->stat); s->have_stat = 0; }
 }
 
+/* SeaSimulator._set_speed_term_vector: (U/omega_e)(-a, a) of the diffraction speed terms, 0 for
+ * the excitation forms without them (sea_options.has_speed_terms: only "paper") */
+static void set_speed_term_vector(CatSea *s) {
+    int n = s->sea.n, j, on = s->p.excitation_form == CAT_EXC_PAPER;
+    double U = s->st.forward_speed;
+    for (j = 0; j < n; j++) {
+        s->uq[j] = on ? -U / s->we[j] * s->amp2[j] : 0.0;
+        s->uq[n + j] = on ? U / s->we[j] * s->amp2[n + j] : 0.0;
+    }
+}
+
+/* a33 (or b33) of station i, draught c at the component's encounter frequency (sea_options
+ * along_omega: linear along omega, clamped) */
+static double along_omega(const CatDatabase *db, const double *v, int i, int c, int i0, int i1,
+                          double tw) {
+    const double *r = v + ((size_t)i * db->n_d + c) * db->n_omega;
+    return r[i0] * (1 - tw) + r[i1] * tw;
+}
+
+/* fmu_src/sea_options.py component_diffraction with hull_interaction = "full": the sectional
+ * f_D (fr, fi) of component j at station i, draught c in the excitation form of the sea
+ * (f_D at omega_e, at omega_0 for "zero_speed" -- the weights *wd passed --, the relative-motion
+ * force for "relative_motion", scaled by omega_0/omega_e for "wave_frequency") */
+static void component_diffraction(const CatSea *s, int i, int c, int j, double *fr, double *fi) {
+    const CatDatabase *db = s->db;
+    const int *ix = s->axis_index + 6 * j;
+    const double *tx = s->axis_weight + 3 * j;
+    int nk = db->n_k, no = db->n_omega, nd = db->n_d, nx = db->n_x;
+    int j0 = ix[0], j1 = ix[1], i0 = ix[4], i1 = ix[5];        /* wavenumber, omega of f_D */
+    double tk = tx[0], tw = tx[2], w0 = s->sea.frequency[j];
+    size_t q = (size_t)i * nd + c;
+    if (s->p.excitation_form == CAT_EXC_RELATIVE_MOTION) {    /* excitation.py, eq. per level */
+        const double *FK = db->froude_krylov + q * nk;
+        double fk = FK[j0] * (1 - tk) + FK[j1] * tk, a3[3], ax, B, zeta, a, b;
+        int m, io0 = ix[2], io1 = ix[3];
+        double two = tx[1];
+        a = along_omega(db, db->added_mass, i, c, io0, io1, two);
+        b = along_omega(db, db->radiation_damping, i, c, io0, io1, two);
+        for (m = 0; m < 3; m++) {          /* a33 of the neighbours: d a33/dx (numpy.gradient) */
+            int ii = i - 1 + m;
+            a3[m] = ii >= 0 && ii < nx ? along_omega(db, db->added_mass, ii, c, io0, io1, two)
+                                       : 0.0;
+        }
+        ax = cat_gradient_x(s->hull.x, nx, i, a3);
+        B = db->n_hulls * db->waterline_beam[q];
+        zeta = db->waterline_beam[q] > 1e-9 * s->beam_max ? fk / (db->rho * db->g * B) : 0.0;
+        *fr = -w0 * w0 * a * zeta;
+        *fi = -w0 * (b - s->st.forward_speed * ax) * zeta;
+        return;
+    }
+    {
+        const double *Dr = db->diffraction_re + q * no * nk;
+        const double *Di = db->diffraction_im + q * no * nk;
+        size_t a00 = (size_t)i0 * nk + j0, a01 = (size_t)i0 * nk + j1;
+        size_t a10 = (size_t)i1 * nk + j0, a11 = (size_t)i1 * nk + j1;
+        *fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01]) + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
+        *fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01]) + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
+    }
+    if (s->p.excitation_form == CAT_EXC_WAVE_FREQUENCY) {
+        double r = w0 / s->we[j];
+        *fr *= r;
+        *fi *= r;
+    }
+}
+
 /* SeaSimulator._prepare_speed: encounter frequencies, excitation tables (excitation_tables),
  * the static lookup tables and the time step */
 static int prepare_speed(CatSea *s, char *err) {
@@ -165,8 +230,8 @@ static int prepare_speed(CatSea *s, char *err) {
         s->k = malloc((size_t)n * (6 + 2 * nx) * sizeof(double));
         s->wave = calloc((size_t)nx * nl * L, sizeof(double));       /* the dry level: 0 */
         s->Y_rest = malloc(4 * (size_t)L * sizeof(double));
-        s->axis_index = malloc(4 * (size_t)n * sizeof(int));
-        s->axis_weight = malloc(2 * (size_t)n * sizeof(double));
+        s->axis_index = malloc(6 * (size_t)n * sizeof(int));
+        s->axis_weight = malloc(3 * (size_t)n * sizeof(double));
         if (!s->k || !s->wave || !s->Y_rest || !s->axis_index || !s->axis_weight) {
             fail_msg(err, "out of memory");
             return -1;
@@ -184,10 +249,7 @@ static int prepare_speed(CatSea *s, char *err) {
         s->we[j] = f + f * f / g * U;
         s->amp2[j] = s->amp2[n + j] = sea->amplitude[j];
     }
-    for (j = 0; j < n; j++) {
-        s->uq[j] = -U / s->we[j] * s->amp2[j];
-        s->uq[n + j] = U / s->we[j] * s->amp2[n + j];
-    }
+    set_speed_term_vector(s);
     for (i = 0; i < nx; i++)
         for (j = 0; j < n; j++) {
             double kx = s->hull.x[i] * s->k[j];
@@ -197,12 +259,19 @@ static int prepare_speed(CatSea *s, char *err) {
     /* excitation_tables: rows (station, level) of Re, Im of f_FK e^{-ikx}, h = f_D e^{-ikx} and
      * (complete) i k m_FK e^{-ikx}; the d = 0 level zero (HullModel._pad) */
     rows = s->wave;
-    {   /* interpolation weights of every component along the wavenumber and omega axes */
+    {   /* interpolation weights of every component: wavenumber (j0, j1, tk), omega_e of the
+         * radiation coefficients (i0, i1, tw) and the omega of f_D (omega_0 for "zero_speed") */
         int *ix = s->axis_index;
         double *tx = s->axis_weight;
+        s->beam_max = 0.0;
+        for (i = 0; i < nx * nd; i++)
+            if (db->waterline_beam[i] > s->beam_max) s->beam_max = db->waterline_beam[i];
+        if (!(s->beam_max > 0)) s->beam_max = 1e-300;
         for (j = 0; j < n; j++) {
-            axis_weights(db->wavenumber, nk, s->k[j], &ix[4 * j], &ix[4 * j + 1], &tx[2 * j]);
-            axis_weights(db->omega, no, s->we[j], &ix[4 * j + 2], &ix[4 * j + 3], &tx[2 * j + 1]);
+            double wd = s->p.excitation_form == CAT_EXC_ZERO_SPEED ? sea->frequency[j] : s->we[j];
+            axis_weights(db->wavenumber, nk, s->k[j], &ix[6 * j], &ix[6 * j + 1], &tx[3 * j]);
+            axis_weights(db->omega, no, s->we[j], &ix[6 * j + 2], &ix[6 * j + 3], &tx[3 * j + 1]);
+            axis_weights(db->omega, no, wd, &ix[6 * j + 4], &ix[6 * j + 5], &tx[3 * j + 2]);
         }
         for (i = 0; i < nx; i++)               /* row by row: contiguous writes */
             for (c = 0; c < nd; c++) {
@@ -211,20 +280,12 @@ static int prepare_speed(CatSea *s, char *err) {
                 size_t q = (size_t)i * nd + c;
                 const double *FK = db->froude_krylov + q * nk;
                 const double *FM = db->froude_krylov_moment + q * nk;
-                const double *Dr = db->diffraction_re + q * no * nk;
-                const double *Di = db->diffraction_im + q * no * nk;
                 for (j = 0; j < n; j++) {
-                    int j0 = ix[4 * j], j1 = ix[4 * j + 1], i0 = ix[4 * j + 2];
-                    int i1 = ix[4 * j + 3];
-                    double tk = tx[2 * j], tw = tx[2 * j + 1];
+                    int j0 = ix[6 * j], j1 = ix[6 * j + 1];
+                    double tk = tx[3 * j];
                     double ph_c = s->Ec[(size_t)i * n + j], ph_s = s->Es[(size_t)i * n + j];
-                    double fk = FK[j0] * (1 - tk) + FK[j1] * tk;
-                    size_t a00 = (size_t)i0 * nk + j0, a01 = (size_t)i0 * nk + j1;
-                    size_t a10 = (size_t)i1 * nk + j0, a11 = (size_t)i1 * nk + j1;
-                    double fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01])
-                                + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
-                    double fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01])
-                                + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
+                    double fk = FK[j0] * (1 - tk) + FK[j1] * tk, fr, fi;
+                    component_diffraction(s, i, c, j, &fr, &fi);
                     if (lv == 0) fk = fr = fi = 0.0;
                     r[j] = fk * ph_c;                          /* f_FK e^{-ikx} */
                     r[n + j] = fk * ph_s;
@@ -431,10 +492,7 @@ int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
     s->st.wave_amplitude = amplitude;
     for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
     for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
-    for (j = 0; j < n; j++) {
-        s->uq[j] = -s->st.forward_speed / s->we[j] * s->amp2[j];
-        s->uq[n + j] = s->st.forward_speed / s->we[j] * s->amp2[n + j];
-    }
+    set_speed_term_vector(s);
     if (frequency != s->st.wave_frequency) {
         if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.forward_speed, err))
             return -1;

@@ -1034,6 +1034,23 @@ MEMORY_MATRIX = {
                                          "significant_wave_height": 0.1, "peak_period": 1.5,
                                          "point_x": 0.6, "sinkage": 0.005,
                                          "wave_seed": 123456}, False),
+    # excitation_form (fmu_src/sea_options.py component_diffraction, native/sea_model.c)
+    "memory_regular_qnl_wave_frequency": ({"wave_amplitude": 0.04, "wave_frequency": 5.0,
+                                           "excitation_form": "wave_frequency"}, True),
+    "memory_regular_linear_relative_motion_Fn0": ({"wave_amplitude": 0.03,
+                                                   "wave_frequency": 5.5, "mode": "linear",
+                                                   "excitation_form": "relative_motion"}, False),
+    "jonswap_linear_no_speed_terms_Fn0.226": ({"sea_state": "jonswap",
+                                               "significant_wave_height": 0.06,
+                                               "peak_period": 1.4, "mode": "linear",
+                                               "excitation_form": "no_speed_terms"}, True),
+    "jonswap_qnl_zero_speed_Fn0.226": ({"sea_state": "jonswap", "significant_wave_height": 0.08,
+                                        "peak_period": 1.4, "wave_components": 80,
+                                        "excitation_form": "zero_speed"}, True),
+    "jonswap_qnl_relative_motion_Fn0.226": ({"sea_state": "jonswap",
+                                             "significant_wave_height": 0.08,
+                                             "peak_period": 1.4, "wave_components": 80,
+                                             "excitation_form": "relative_motion"}, True),
 }
 
 
