@@ -73,8 +73,6 @@ NOT_PORTED_TO_NATIVE_MEMORY = ("not ported to the native FMU's memory model yet 
                                "the pythonfmu FMU CatamaranMotions.fmu has it")
 MEMORY_MODEL_ONLY = (
     ("radiation_speed_terms", "stf", None),      # None: fmu_src.sea_options' reason
-    ("viscous_damping", "off", NOT_PORTED_TO_NATIVE_MEMORY.format(
-        what="the cross-flow drag on the summed wave's velocity in the stage")),
     ("hull_interaction", "full", NOT_PORTED_TO_NATIVE_MEMORY.format(
         what="a second memory fit of the isolated demi-hull coefficients in the resource "
              "('none') and the NNLS refit of the blend at each speed ('speed_dependent')")),

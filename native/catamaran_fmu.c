@@ -237,6 +237,8 @@ static void sea_params(const Model *m, CatSeaParams *p) {   /* SeaSimulator(...)
     p->froude_krylov_form = strcmp(choice(m, VR_froude_krylov_form), "paper") == 0
                             ? CAT_FK_PAPER : CAT_FK_COMPLETE;
     p->excitation_form = (int)v[VR_excitation_form];  /* index in EXCITATION_FORMS = CAT_EXC_* */
+    p->viscous_damping = strcmp(choice(m, VR_viscous_damping), "on") == 0;
+    p->viscous_damping_factor = v[VR_viscous_damping_factor];
     p->wave_amplitude = v[VR_wave_amplitude];
     p->wave_frequency = v[VR_wave_frequency];
     p->significant_wave_height = v[VR_significant_wave_height];

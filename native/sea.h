@@ -34,6 +34,8 @@ int cat_regular_component(double amplitude, double frequency, CatWaves *w);
 typedef struct {
     int sea_state, mode, froude_krylov_form;
     int excitation_form;            /* CAT_EXC_* (fmu_src/sea_options.py component_diffraction) */
+    int viscous_damping;            /* 1: quadratic cross-flow drag (sea_options.CrossFlowDrag) */
+    double viscous_damping_factor;
     double wave_amplitude, wave_frequency, significant_wave_height, peak_period;
     double peak_enhancement;
     long long wave_seed;
@@ -76,6 +78,9 @@ typedef struct {
     double *axis_weight;            /* per component: tk, tw (omega_e), tw (f_D) */
     double beam_max;                /* largest waterline beam (relative_motion) */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, C[4];
+    /* viscous_damping = 'on' (CrossFlowDrag): per station c = 1/2 rho C_D n Bw w and the
+     * centroid depth; the wave velocity rows W (n_x, 2n): w = W @ cs at the stations */
+    double *drag_c, *drag_ze, *drag_W;
     /* state */
     CatSeaState st;
     double *theta_ref, *Xre, *Xim;

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "sea.h"
+#include "viscous.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -131,6 +132,8 @@ static void free_speed(CatSea *s) {
     free(s->k); free(s->wave); free(s->Y_rest); free(s->axis_index); free(s->axis_weight);
     s->axis_index = NULL; s->axis_weight = NULL;
     s->k = s->we = s->amp2 = s->uq = s->Ec = s->Es = s->wave = s->Y_rest = NULL;
+    free(s->drag_c);
+    s->drag_c = s->drag_ze = s->drag_W = NULL;
     if (s->have_stat) { cat_tables_free(&s->stat); s->have_stat = 0; }
 }
 
@@ -320,6 +323,22 @@ static int prepare_speed(CatSea *s, char *err) {
                 < fabs(sea->frequency[ipk] - sea->peak_frequency)) ipk = j;
         s->peak_we = n ? s->we[ipk] : 1.0;
         s->k_peak = pow(sea->peak_frequency, 2.0) / g;
+    }
+    if (s->p.viscous_damping) {  /* hook: CrossFlowDrag (sea_options): c, W = (cw, sw) rows */
+        if (!s->drag_c) {
+            s->drag_c = malloc((size_t)nx * (2 + 2 * n) * sizeof(double));
+            if (!s->drag_c) { fail_msg(err, "out of memory"); return -1; }
+            s->drag_ze = s->drag_c + nx;
+            s->drag_W = s->drag_ze + nx;
+            cat_viscous_stations(&s->hull, s->p.viscous_damping_factor, s->drag_c, s->drag_ze);
+        }
+        for (i = 0; i < nx; i++)          /* viscous_damping.wave_velocity_rows per component */
+            for (j = 0; j < n; j++) {
+                double kj = s->k[j], x = s->hull.x[i];
+                double decay = sea->frequency[j] * exp(-kj * s->drag_ze[i]);
+                s->drag_W[(size_t)i * 2 * n + j] = -decay * sin(kj * x);
+                s->drag_W[(size_t)i * 2 * n + n + j] = -decay * cos(kj * x);
+            }
     }
     cat_wave_frequency_range(db, U, &flo, &fhi);
     if (!s->have_stat && cat_tables_alloc(&s->stat, &s->hull) != 0) {
@@ -598,7 +617,7 @@ static void station_forces(const double *G, const double *G1, double t, const do
 #endif
 
 typedef struct {
-    double a3, a5, f3k, f3d, f5k, f5d, h3, h5, rad3, rad5, A0, A1, A2, ncl, ncs, R;
+    double a3, a5, f3k, f3d, f5k, f5d, h3, h5, rad3, rad5, A0, A1, A2, ncl, ncs, R, fv3, fv5;
 } Detail;
 
 /* _rhs: accelerations and memory-state derivatives at time t (Kre, Kim) */
@@ -610,7 +629,7 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     int nr2 = 2 * s->nr;
     double U = s->st.forward_speed, f3k, f3d, f5k, f5d, h3, h5, ncl = 0.0, ncs = 0.0;
     double A0 = 0, A1 = 0, A2 = 0, wr = 0, wxr = 0, wP = 0, eP = 0, exP = 0;
-    double rad3, rad5, r3, r5, m11, m12, m22, det;
+    double rad3, rad5, r3, r5, m11, m12, m22, det, fv3 = 0.0, fv5 = 0.0;
     double R = time_vectors(s, t);
     const double *cs = s->cs, *cq = s->cq;
     if (s->p.mode == CAT_LINEAR) {
@@ -673,6 +692,11 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
         double ainf = linear ? q[0] : q[0] + t * qs[0];
         double V = v3 - x[i] * v5 + U * y5, mu0 = 0, mu1 = 0, r0 = 0, r1 = 0, mu, r, P;
         double w = wb[i];
+        if (s->drag_c) {          /* hook: quadratic cross-flow drag on v_r = V - w (both modes) */
+            double vr = V - dot(s->drag_W + (size_t)i * n2, cs, n2), g = fabs(vr) * vr;
+            fv3 += -s->drag_c[i] * g;
+            fv5 += (x[i] * s->drag_c[i]) * g;
+        }
         for (c = 0; c < ns; c++) {
             double a = xr[c], b = xi[c];
             Kre[i * ns + c] = pr[c] * a - pi[c] * b + V;
@@ -693,8 +717,8 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     }
     rad3 = -U * A0 * v5 - wr + U * eP;             /* radiation force without -A_inf xi'' */
     rad5 = U * A1 * v5 + wxr - U * exP + U * wP;
-    r3 = f3k + f3d + h3 + s->st.ext3 + rad3;
-    r5 = f5k + f5d + h5 + s->st.ext5 + rad5;
+    r3 = f3k + f3d + h3 + s->st.ext3 + rad3 + fv3;
+    r5 = f5k + f5d + h5 + s->st.ext5 + rad5 + fv5;
     m11 = s->hull.mass + A0;
     m12 = -A1;
     m22 = s->hull.inertia + A2;
@@ -707,7 +731,7 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     o->a5 = (m11 * r5 - m12 * r3) / det;
     o->f3k = f3k; o->f3d = f3d; o->f5k = f5k; o->f5d = f5d; o->h3 = h3; o->h5 = h5;
     o->rad3 = rad3; o->rad5 = rad5; o->A0 = A0; o->A1 = A1; o->A2 = A2;
-    o->ncl = ncl; o->ncs = ncs; o->R = R;
+    o->ncl = ncl; o->ncs = ncs; o->R = R; o->fv3 = fv3; o->fv5 = fv5;
     return 0;
 }
 
@@ -812,8 +836,8 @@ void cat_sea_outputs(CatSea *s, double o[N_OUTPUTS]) {
     o[O_PITCH_MOMENT_RADIATION] = d.rad5 + d.A1 * a3 - d.A2 * a5;
     o[O_PITCH_MOMENT_HYDROSTATIC] = d.h5;
     o[O_PITCH_MOMENT_EXTERNAL] = s->st.ext5;
-    o[O_HEAVE_FORCE_VISCOUS] = 0.0;                    /* not in the memory model */
-    o[O_PITCH_MOMENT_VISCOUS] = 0.0;
+    o[O_HEAVE_FORCE_VISCOUS] = d.fv3;
+    o[O_PITCH_MOMENT_VISCOUS] = d.fv5;
     o[O_CLAMPED_SECTIONS] = d.ncl;
     o[O_CLAMPED_SECTIONS_STATIC] = d.ncs;
     o[O_DROPPED_WAVE_ENERGY_FRACTION] = s->sea.dropped_energy_fraction;

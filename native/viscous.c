@@ -112,28 +112,35 @@ static void lorentz(CatSimulator *s, double amplitude, double *beq) {
     free(next);
 }
 
-void cat_viscous_prepare(CatSimulator *s) {
-    const CatHull *h = &s->hull;
+void cat_viscous_stations(const CatHull *h, double factor, double *c, double *ze) {
     const CatDatabase *db = h->db;
     int i, n = h->n_x, nf = h->n_fine;
-    double k = s->k;
-    s->visc_linear = 0;
-    if (!s->st.viscous_damping) return;
     for (i = 0; i < n; i++) {
-        double d = h->d_rest[i], x = h->x[i];
+        double d = h->d_rest[i];
         const double *Srow = h->S_fine + (size_t)i * nf, *M1row = h->M1_fine + (size_t)i * nf;
         double Bw = interp(d, h->levels, h->Bw_levels + (size_t)i * h->n_lv, h->n_lv);
         double S = interp(d, h->fine, Srow, nf), M1 = interp(d, h->fine, M1row, nf);
-        double zc = S > 0 ? M1 / S : 0.0, keel = 0.0, depth, cd, ze, decay;
+        double zc = S > 0 ? M1 / S : 0.0, keel = 0.0, depth, cd;
         int m, lead = 0, any_dry = 0;
         for (m = 0; m < nf; m++) any_dry |= Srow[m] <= 0.0;
         while (lead < nf && Srow[lead] <= 0.0) lead++;
         if (any_dry) keel = h->fine[lead - 1 > 0 ? lead - 1 : 0];  /* highest dry level */
         depth = fmax(d - keel, 0.0);
-        cd = s->st.viscous_damping_factor * section_drag_coefficient(Bw, depth, S);
-        s->visc_c[i] = 0.5 * db->rho * db->n_hulls * cd * Bw * h->w[i];
-        ze = fmax(d - zc, 0.0);                               /* centroid depth */
-        decay = s->st.wave_frequency * exp(-k * ze);
+        cd = factor * section_drag_coefficient(Bw, depth, S);
+        c[i] = 0.5 * db->rho * db->n_hulls * cd * Bw * h->w[i];
+        ze[i] = fmax(d - zc, 0.0);                            /* centroid depth */
+    }
+}
+
+void cat_viscous_prepare(CatSimulator *s) {
+    const CatHull *h = &s->hull;
+    int i, n = h->n_x;
+    double k = s->k;
+    s->visc_linear = 0;
+    if (!s->st.viscous_damping) return;
+    cat_viscous_stations(h, s->st.viscous_damping_factor, s->visc_c, s->visc_cw);
+    for (i = 0; i < n; i++) {          /* wave_velocity_rows: visc_cw held the centroid depth */
+        double x = h->x[i], decay = s->st.wave_frequency * exp(-k * s->visc_cw[i]);
         s->visc_cw[i] = -decay * sin(k * x);
         s->visc_sw[i] = -decay * cos(k * x);
     }

@@ -11,6 +11,9 @@
 
 int cat_viscous_alloc(CatSimulator *s);          /* 0 or -1 (out of memory) */
 void cat_viscous_free(CatSimulator *s);
+/* ViscousDamping.__init__'s per-station part: the drag constant c = 1/2 rho C_D n Bw w and the
+ * at-rest centroid depth ze of every station (n_x each); ``factor`` viscous_damping_factor */
+void cat_viscous_stations(const CatHull *h, double factor, double *c, double *ze);
 /* ViscousDamping.__init__ (+ lorentz / set_linear in linear mode), at the prepared tables */
 void cat_viscous_prepare(CatSimulator *s);
 /* ViscousDamping.force: (heave force, bow-down pitch moment); a, b as in the lookup */

@@ -1047,6 +1047,21 @@ MEMORY_MATRIX = {
     "jonswap_qnl_zero_speed_Fn0.226": ({"sea_state": "jonswap", "significant_wave_height": 0.08,
                                         "peak_period": 1.4, "wave_components": 80,
                                         "excitation_form": "zero_speed"}, True),
+    # viscous_damping (fmu_src/sea_options.py CrossFlowDrag: quadratic in both modes)
+    "memory_regular_qnl_viscous_Fn0": ({"wave_amplitude": 0.04, "wave_frequency": 5.0,
+                                        "viscous_damping": "on"}, False),
+    "memory_regular_linear_viscous_factor": ({"wave_amplitude": 0.04, "wave_frequency": 5.5,
+                                              "mode": "linear", "viscous_damping": "on",
+                                              "viscous_damping_factor": 2.0}, True),
+    "jonswap_qnl_viscous_Fn0.226": ({"sea_state": "jonswap", "significant_wave_height": 0.08,
+                                     "peak_period": 1.4, "wave_components": 80,
+                                     "viscous_damping": "on"}, True),
+    "jonswap_linear_viscous_relative_motion_Fn0": ({"sea_state": "jonswap",
+                                                    "significant_wave_height": 0.06,
+                                                    "peak_period": 1.4, "mode": "linear",
+                                                    "viscous_damping": "on",
+                                                    "excitation_form": "relative_motion"},
+                                                   False),
     "jonswap_qnl_relative_motion_Fn0.226": ({"sea_state": "jonswap",
                                              "significant_wave_height": 0.08,
                                              "peak_period": 1.4, "wave_components": 80,
@@ -1064,6 +1079,8 @@ def test_memory_radiation_and_irregular_seas_same_outputs_as_pythonfmu(fmus, spe
     params, moving = MEMORY_MATRIX[case]
     nat, _ = assert_agree(fmus, memory_params(params, moving, speed), 200)
     assert np.ptp(nat[:, REAL_OUTPUTS.index("heave")]) > 0
+    drag = np.abs(nat[:, REAL_OUTPUTS.index("heave_force_viscous")]).max()
+    assert (drag > 1e-3) == (params.get("viscous_damping") == "on"), drag
 
 
 @pytest.mark.parametrize("sea_state", ["jonswap", "pierson_moskowitz"])
