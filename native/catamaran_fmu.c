@@ -239,6 +239,9 @@ static void sea_params(const Model *m, CatSeaParams *p) {   /* SeaSimulator(...)
     p->excitation_form = (int)v[VR_excitation_form];  /* index in EXCITATION_FORMS = CAT_EXC_* */
     p->viscous_damping = strcmp(choice(m, VR_viscous_damping), "on") == 0;
     p->viscous_damping_factor = v[VR_viscous_damping_factor];
+    p->validity = strcmp(choice(m, VR_validity), "error") == 0 ? CAT_VALIDITY_ERROR
+                  : strcmp(choice(m, VR_validity), "ignore") == 0 ? CAT_VALIDITY_IGNORE
+                  : CAT_VALIDITY_WARN;
     p->wave_amplitude = v[VR_wave_amplitude];
     p->wave_frequency = v[VR_wave_frequency];
     p->significant_wave_height = v[VR_significant_wave_height];
@@ -434,6 +437,11 @@ static void sea_do_step(Model *m, double t, double dt, const double *saved_out) 
         return;
     }
     m->s.time = t + dt;
+    {   /* validity = 'warn': the new episodes of this step, fmi2Warning (validity.c) */
+        int i;
+        for (i = 0; i < sea->n_validity_messages; i++)
+            fmu_log(m->inst, fmi2Warning, "%s", sea->validity_messages[i]);
+    }
 }
 
 /* GuardedSlave._do_step + CatamaranMotions.model_step */

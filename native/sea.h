@@ -36,6 +36,7 @@ typedef struct {
     int excitation_form;            /* CAT_EXC_* (fmu_src/sea_options.py component_diffraction) */
     int viscous_damping;            /* 1: quadratic cross-flow drag (sea_options.CrossFlowDrag) */
     double viscous_damping_factor;
+    int validity;                   /* CAT_VALIDITY_* (fmu_src/validity.py, validity.c) */
     double wave_amplitude, wave_frequency, significant_wave_height, peak_period;
     double peak_enhancement;
     long long wave_seed;
@@ -51,6 +52,8 @@ typedef struct {
     double wave_amplitude, wave_frequency;
     long clamp_events;
     int n_components, n_memory;
+    int validity_active[N_VC];      /* ValidityMonitor.active: condition -> last time */
+    double validity_last[N_VC];
 } CatSeaState;
 
 typedef struct {
@@ -92,6 +95,12 @@ typedef struct {
     int cs_valid;                   /* cs, cq hold the time vectors at cs_t (and cs_tref) */
     double cs_t, cs_tref;
     void *snapshot;                 /* cat_sea_state_size bytes: rollback of a failed step */
+    /* validity (SeaSimulator.validity_wave): the steepness message of the sea ("" if none),
+     * zeta at the stations, the new episodes' warnings of the last step (validity = 'warn') */
+    char steepness[CAT_VALIDITY_MSGLEN];
+    double *zeta;
+    int n_validity_messages;
+    char validity_messages[N_VC][CAT_VALIDITY_MSGLEN];
 } CatSea;
 
 int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *err);

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "sea.h"
+#include "validity.h"
 #include "viscous.h"
 
 #ifndef M_PI
@@ -202,6 +203,33 @@ static void component_diffraction(const CatSea *s, int i, int c, int j, double *
     }
 }
 
+/* SeaSimulator._steepness_check: the steepness message of the sea, "" if none: a regular wave
+ * H/lambda > 1/7, an irregular sea Hs/lambda_p = 2 pi Hs/(g Tp^2) > 1/15 (Hs = 4 sqrt(m0) for a
+ * table) */
+static void steepness_check(CatSea *s) {
+    const CatWaves *sea = &s->sea;
+    double g = s->db->g, hs, lam;
+    s->steepness[0] = 0;
+    if (s->p.sea_state == CAT_SEA_REGULAR) {
+        double H = 2.0 * s->st.wave_amplitude, lw = 2.0 * M_PI / s->k[0];
+        if (H / lw > BREAKING_STEEPNESS)
+            cat_steepness_message(H, lw, 0, s->steepness, sizeof s->steepness);
+        return;
+    }
+    if (s->p.sea_state == CAT_SEA_TABLE) {
+        double m0 = 0.0;
+        int j;
+        for (j = 0; j < sea->n; j++) m0 += sea->amplitude[j] * sea->amplitude[j];
+        hs = 4.0 * sqrt(m0 / 2.0);
+    } else {
+        hs = s->p.significant_wave_height;
+    }
+    lam = sea->peak_frequency > 0 ? 2.0 * M_PI * g / (sea->peak_frequency * sea->peak_frequency)
+                                  : 0.0;
+    if (lam > 0 && hs / lam > SEA_STATE_STEEPNESS)
+        cat_steepness_message(hs, lam, 1, s->steepness, sizeof s->steepness);
+}
+
 /* SeaSimulator._prepare_speed: encounter frequencies, excitation tables (excitation_tables),
  * the static lookup tables and the time step */
 static int prepare_speed(CatSea *s, char *err) {
@@ -360,6 +388,7 @@ static int prepare_speed(CatSea *s, char *err) {
         if (pm / 2.0 > wmax) wmax = pm / 2.0;
     }
     s->hmax = s->p.max_step_fraction * 2.0 * M_PI / wmax;
+    steepness_check(s);
     return 0;
 }
 
@@ -386,7 +415,7 @@ void cat_sea_free(CatSea *s) {
     cat_waves_free(&s->sea);
     free(s->rad); free(s->rad_rest); free(s->pole_re); free(s->pole_im); free(s->wb);
     free(s->theta_ref); free(s->phase0); free(s->work); free((void *)s->lev_row);
-    free(s->snapshot);
+    free(s->snapshot); free(s->zeta);
     memset(s, 0, sizeof *s);
 }
 
@@ -445,7 +474,8 @@ int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *
     /* work: cs, cq (2n each), level fractions (nx), 4 K's and S (2 nX each) */
     s->work = malloc(((size_t)4 * n + nx + 10 * (size_t)nX) * sizeof(double));
     s->lev_row = malloc((size_t)nx * sizeof(double *));
-    if (!s->theta_ref || !s->phase0 || !s->work || !s->lev_row) {
+    s->zeta = malloc((size_t)nx * sizeof(double));
+    if (!s->theta_ref || !s->phase0 || !s->work || !s->lev_row || !s->zeta) {
         fail_msg(err, "out of memory");
         goto fail;
     }
@@ -512,6 +542,7 @@ int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
     for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
     for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
     set_speed_term_vector(s);
+    steepness_check(s);
     if (frequency != s->st.wave_frequency) {
         if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.forward_speed, err))
             return -1;
@@ -735,6 +766,30 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     return 0;
 }
 
+/* ValidityMonitor.check_step with SeaSimulator.validity_wave(t): zeta at the stations (the
+ * summed, ramped components), its largest |zeta| and the sea's steepness message */
+static int validity_check(CatSea *s, double heave, double pitch, double t, char *err) {
+    int nx = s->hull.n_x, n = s->sea.n, i;
+    CatValidityWave w;
+    s->n_validity_messages = 0;
+    if (s->p.validity == CAT_VALIDITY_IGNORE) return 0;
+    time_vectors(s, t);
+    w.zr = 0.0;
+    for (i = 0; i < nx; i++) {        /* (d_rest + zeta) - d_rest as _time_terms gives it */
+        double z = dot(s->Ec + (size_t)i * n, s->cs, n) + dot(s->Es + (size_t)i * n, s->cs + n, n);
+        s->zeta[i] = (s->hull.d_rest[i] + z) - s->hull.d_rest[i];
+        if (fabs(s->zeta[i]) > w.zr) w.zr = fabs(s->zeta[i]);
+    }
+    w.hull = &s->hull;
+    w.zeta = s->zeta;
+    w.phase = w.k = 0.0;
+    w.steepness = s->steepness[0] ? s->steepness : NULL;
+    w.encounter_period = 2.0 * M_PI / s->peak_we;
+    return cat_validity_episodes(&w, s->p.validity, s->st.validity_active, s->st.validity_last,
+                                 heave, pitch, t, s->validity_messages, &s->n_validity_messages,
+                                 err);
+}
+
 int cat_sea_step(CatSea *s, double dt, char *err) {
     int n, i, k, nX = s->st.n_memory;
     double h, t0 = s->st.time, y3 = s->st.y[0], y5 = s->st.y[1], v3 = s->st.y[2];
@@ -783,6 +838,8 @@ int cat_sea_step(CatSea *s, double dt, char *err) {
             return -1;
         }
     }
+    /* hook: validity checks (validity.c) at the end of the step; may fail: no commit */
+    if (validity_check(s, y3, y5, t0 + dt, err) != 0) return -1;
     s->st.y[0] = y3; s->st.y[1] = y5; s->st.y[2] = v3; s->st.y[3] = v5;
     s->st.time = t0 + dt;
     return 0;

@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#define BREAKING_STEEPNESS (1.0 / 7.0)         /* Michell 1893: H/lambda ~ 1/7 */
 #define PITCH_LIMIT (10.0 * (M_PI / 180.0))     /* math.radians(10): the small-angle limit */
 #define DEGREES(r) ((r) * (180.0 / M_PI))       /* math.degrees */
 
@@ -19,22 +18,23 @@ static void deck_heights(const CatDatabase *db, double *deck, double *wetdeck) {
     *wetdeck = db->wetdeck_height > 0.0 && db->n_hulls > 1 ? db->wetdeck_height : HUGE_VAL;
 }
 
-/* the largest sectional draught (eq. 3) or calm-water draught at (heave, pitch, t, phase):
- * first a bound over the sections, exactly only when the bound reaches a limit */
-static double largest_draught(const CatSimulator *s, double heave, double pitch, double zr,
-                              double phase, double limit) {
-    const CatHull *h = &s->hull;
+/* the largest sectional draught (eq. 3) or calm-water draught at (heave, pitch) for the wave
+ * w: first a bound over the sections, exactly only when the bound reaches a limit */
+static double largest_draught(const CatValidityWave *w, double heave, double pitch,
+                              double limit) {
+    const CatHull *h = w->hull;
     double d_rest_max = h->d_rest[0], x_max = fabs(h->x[0]), d_max, calm_max;
     int i;
     for (i = 1; i < h->n_x; i++) {
         if (h->d_rest[i] > d_rest_max) d_rest_max = h->d_rest[i];
         if (fabs(h->x[i]) > x_max) x_max = fabs(h->x[i]);
     }
-    d_max = d_rest_max - heave + x_max * fabs(pitch) + zr;      /* >= every draught */
+    d_max = d_rest_max - heave + x_max * fabs(pitch) + w->zr;   /* >= every draught */
     if (!(d_max >= limit)) return d_max;
     for (i = 0; i < h->n_x; i++) {
         double x = h->x[i], motion = heave - x * pitch;
-        double d = (h->d_rest[i] + zr * cos(phase + s->k * x)) - motion;     /* eq. (3) */
+        double zeta = w->zeta ? w->zeta[i] : w->zr * cos(w->phase + w->k * x);
+        double d = (h->d_rest[i] + zeta) - motion;                          /* eq. (3) */
         double calm = h->d_rest[i] - motion;
         if (i == 0 || d > d_max) d_max = d;
         if (i == 0 || calm > calm_max) calm_max = calm;
@@ -42,23 +42,20 @@ static double largest_draught(const CatSimulator *s, double heave, double pitch,
     return calm_max > d_max ? calm_max : d_max;
 }
 
-/* ValidityMonitor.conditions: found[c] = 1 for the conditions that hold; the message of each
- * that is not in an ongoing episode */
-static void conditions(const CatSimulator *s, double heave, double pitch, double t,
-                       double phase, int found[N_VC], char msg[N_VC][CAT_VALIDITY_MSGLEN]) {
-    const CatHull *h = &s->hull;
-    double amp = s->st.wave_amplitude, zr = amp * cat_sim_ramp(s, t);
-    double top = h->levels[h->n_lv - 1], deck, wetdeck, limit, d_max, steepness;
+/* ValidityMonitor.conditions: found[c] = 1 for the conditions that hold; the message of each */
+static void conditions(const CatValidityWave *w, double heave, double pitch, double t,
+                       int found[N_VC], char msg[N_VC][CAT_VALIDITY_MSGLEN]) {
+    const CatHull *h = w->hull;
+    double top = h->levels[h->n_lv - 1], deck, wetdeck, limit, d_max;
     deck_heights(h->db, &deck, &wetdeck);
     limit = top < deck ? top : deck;
     limit = limit < wetdeck ? limit : wetdeck;
-    d_max = largest_draught(s, heave, pitch, zr, phase, limit);
+    d_max = largest_draught(w, heave, pitch, limit);
     memset(found, 0, N_VC * sizeof found[0]);
     if (d_max >= wetdeck) found[VC_WETDECK] = 1;
     else if (d_max >= deck) found[VC_DECK] = 1;
     else if (d_max > top) found[VC_DATABASE] = 1;
-    steepness = 2.0 * amp * s->k / (2.0 * M_PI);                    /* H / lambda */
-    if (steepness > BREAKING_STEEPNESS) found[VC_STEEPNESS] = 1;
+    if (w->steepness) found[VC_STEEPNESS] = 1;
     if (fabs(pitch) > PITCH_LIMIT) found[VC_PITCH] = 1;
     if (found[VC_DECK] || found[VC_WETDECK]) {
         int wet = found[VC_WETDECK];
@@ -76,33 +73,40 @@ static void conditions(const CatSimulator *s, double heave, double pitch, double
         snprintf(msg[VC_DATABASE], CAT_VALIDITY_MSGLEN, "largest sectional draught %.4g m at "
                  "t = %.6g s; above the top database level %.4g m the coefficients are clamped",
                  d_max, t, top);
-    if (found[VC_STEEPNESS]) {    /* breaking_steepness_problem(2 zeta0, 2 pi / k) */
-        double H = 2.0 * amp, lam = 2.0 * M_PI / s->k;
-        snprintf(msg[VC_STEEPNESS], CAT_VALIDITY_MSGLEN, "at t = %.6g s the wave is steeper "
-                 "than breaking: H/lambda = %.3g > 1/7 (H = %.4g m, lambda = %.4g m); a wave "
-                 "this steep cannot exist and the model is not valid", t, H / lam, H, lam);
-    }
+    if (found[VC_STEEPNESS])
+        snprintf(msg[VC_STEEPNESS], CAT_VALIDITY_MSGLEN, "at t = %.6g s %s", t, w->steepness);
     if (found[VC_PITCH])
         snprintf(msg[VC_PITCH], CAT_VALIDITY_MSGLEN, "|pitch| = %.4g deg at t = %.6g s exceeds "
                  "the small-angle limit %.4g deg", DEGREES(fabs(pitch)), t, DEGREES(PITCH_LIMIT));
 }
 
+void cat_steepness_message(double H, double lambda, int sea_state, char *msg, size_t n) {
+    if (sea_state)        /* breaking_steepness_problem(Hs, lambda_p, SEA_STATE_STEEPNESS ...) */
+        snprintf(msg, n, "the sea state is steeper than breaking: Hs/lambda_p = %.3g > 1/15 "
+                 "(Hs = %.4g m, lambda_p = %.4g m); a sea state this steep breaks "
+                 "(DNV-RP-C205 limit) and the model is not valid", H / lambda, H, lambda);
+    else                  /* breaking_steepness_problem(2 zeta0, 2 pi / k) */
+        snprintf(msg, n, "the wave is steeper than breaking: H/lambda = %.3g > 1/7 (H = %.4g m, "
+                 "lambda = %.4g m); a wave this steep cannot exist and the model is not valid",
+                 H / lambda, H, lambda);
+}
+
 /* ValidityMonitor.check_step */
-int cat_validity_check(CatSimulator *s, double heave, double pitch, double t, double phase,
-                       char *err) {
-    CatSimState *st = &s->st;
+int cat_validity_episodes(const CatValidityWave *w, int mode, int *active, double *last,
+                          double heave, double pitch, double t,
+                          char messages[N_VC][CAT_VALIDITY_MSGLEN], int *n_messages, char *err) {
     int found[N_VC], c, n_new = 0;
     char msg[N_VC][CAT_VALIDITY_MSGLEN];
-    s->n_validity_messages = 0;
-    if (st->validity == CAT_VALIDITY_IGNORE) return 0;
-    conditions(s, heave, pitch, t, phase, found, msg);
-    for (c = 0; c < N_VC; c++) n_new += found[c] && !st->validity_active[c];
-    if (n_new && st->validity == CAT_VALIDITY_ERROR) {
+    *n_messages = 0;
+    if (mode == CAT_VALIDITY_IGNORE) return 0;
+    conditions(w, heave, pitch, t, found, msg);
+    for (c = 0; c < N_VC; c++) n_new += found[c] && !active[c];
+    if (n_new && mode == CAT_VALIDITY_ERROR) {
         size_t used = (size_t)snprintf(err, CAT_ERRLEN, "outside the validity range of the "
                                        "model (validity = 'error'; step not taken): ");
         int first = 1;
         for (c = 0; c < N_VC; c++)
-            if (found[c] && !st->validity_active[c] && used < CAT_ERRLEN) {
+            if (found[c] && !active[c] && used < CAT_ERRLEN) {
                 used += (size_t)snprintf(err + used, CAT_ERRLEN - used, "%s%s",
                                          first ? "" : "; ", msg[c]);
                 first = 0;
@@ -110,13 +114,36 @@ int cat_validity_check(CatSimulator *s, double heave, double pitch, double t, do
         return -1;
     }
     for (c = 0; c < N_VC; c++) {
-        int is_new = found[c] && !st->validity_active[c];
-        if (st->validity_active[c] && !(t - st->validity_last[c] < s->encounter_period))
-            st->validity_active[c] = 0;                     /* the episode has ended */
-        if (found[c]) { st->validity_active[c] = 1; st->validity_last[c] = t; }
+        int is_new = found[c] && !active[c];
+        if (active[c] && !(t - last[c] < w->encounter_period))
+            active[c] = 0;                                  /* the episode has ended */
+        if (found[c]) { active[c] = 1; last[c] = t; }
         if (is_new)
-            snprintf(s->validity_messages[s->n_validity_messages++], CAT_VALIDITY_MSGLEN,
+            snprintf(messages[(*n_messages)++], CAT_VALIDITY_MSGLEN,
                      "outside the validity range of the model: %s", msg[c]);
     }
     return 0;
+}
+
+/* the regular wave of a Simulator (ValidityMonitor._wave_terms) */
+int cat_validity_check(CatSimulator *s, double heave, double pitch, double t, double phase,
+                       char *err) {
+    CatSimState *st = &s->st;
+    double amp = st->wave_amplitude;
+    char steep[CAT_VALIDITY_MSGLEN];
+    CatValidityWave w;
+    w.hull = &s->hull;
+    w.zr = amp * cat_sim_ramp(s, t);
+    w.zeta = NULL;
+    w.phase = phase;
+    w.k = s->k;
+    w.encounter_period = s->encounter_period;
+    w.steepness = NULL;
+    if (2.0 * amp * s->k / (2.0 * M_PI) > BREAKING_STEEPNESS) {          /* H / lambda */
+        cat_steepness_message(2.0 * amp, 2.0 * M_PI / s->k, 0, steep, sizeof steep);
+        w.steepness = steep;
+    }
+    return cat_validity_episodes(&w, st->validity, st->validity_active, st->validity_last,
+                                 heave, pitch, t, s->validity_messages, &s->n_validity_messages,
+                                 err);
 }

@@ -14,7 +14,29 @@
 
 #include "model.h"
 
-/* 0, or -1 with the message of ModelValidityError in err (validity = 'error') */
+#define BREAKING_STEEPNESS (1.0 / 7.0)         /* Michell 1893: H/lambda ~ 1/7 */
+#define SEA_STATE_STEEPNESS (1.0 / 15.0)       /* DNV-RP-C205: Hs/lambda_p of a sea state */
+
+/* the wave of the checks (ValidityMonitor._wave_terms / SeaSimulator.validity_wave) */
+typedef struct {
+    const CatHull *hull;
+    double zr;                  /* an upper bound of |zeta| at every station */
+    const double *zeta;         /* zeta at the stations, or NULL: zr cos(phase + k x) */
+    double phase, k;
+    const char *steepness;      /* NULL, or the steepness message (cat_steepness_message) */
+    double encounter_period;    /* an episode ends when it has not held for this long */
+} CatValidityWave;
+
+/* breaking_steepness_problem's text for a wave (sea_state 0: H/lambda > 1/7) or a sea state
+ * (1: Hs/lambda_p > 1/15) */
+void cat_steepness_message(double H, double lambda, int sea_state, char *msg, size_t n);
+/* ValidityMonitor.check_step with the episode memory active/last[N_VC] (FMU state): 0 with the
+ * new episodes' warnings in messages (validity = 'warn'), or -1 with the message of
+ * ModelValidityError in err (validity = 'error': the step must not be committed) */
+int cat_validity_episodes(const CatValidityWave *w, int mode, int *active, double *last,
+                          double heave, double pitch, double t,
+                          char messages[N_VC][CAT_VALIDITY_MSGLEN], int *n_messages, char *err);
+/* the regular-wave Simulator's check: 0, or -1 with the message of ModelValidityError in err */
 int cat_validity_check(CatSimulator *s, double heave, double pitch, double t, double phase,
                        char *err);
 

@@ -935,6 +935,14 @@ def validity_run(fmus, which, params, n, dt=0.01):
 VALIDITY_CASES = {   # (parameters, what the first warning says)
     "steep": ({"wave_amplitude": 0.11, "wave_frequency": 6.5}, "steeper than breaking"),
     "deck": ({"wave_amplitude": 0.10, "wave_frequency": 4.5}, "the waterline reaches the deck"),
+    # radiation_model = 'memory' (SeaSimulator.validity_wave; native/sea_model.c validity_check)
+    "memory_steep": ({"radiation_model": "memory", "wave_amplitude": 0.11,
+                      "wave_frequency": 6.5}, "steeper than breaking"),
+    "memory_deck": ({"radiation_model": "memory", "wave_amplitude": 0.10, "wave_frequency": 4.5},
+                    "the waterline reaches the deck"),
+    "jonswap_steep_sea": ({"radiation_model": "memory", "sea_state": "jonswap",
+                           "significant_wave_height": 0.25, "peak_period": 1.4},
+                          "the sea state is steeper than breaking: Hs/lambda_p"),
 }
 
 
@@ -952,16 +960,88 @@ def test_validity_same_statuses_and_messages(fmus, speed, validity, case):
     assert a[2] == b[2]
     assert a[1] == b[1]
     if validity == "warn":
-        assert a[1] and all(st == 1 for st, _ in a[1]) and first in a[1][0][1]
+        found = [m for _, m in a[1] if "validity range" in m]   # (+ a dropped-energy warning)
+        assert a[1] and all(st == 1 for st, _ in a[1]) and first in found[0]
         assert a[2].count(1) >= 1 and 3 not in a[2]
     elif validity == "error":
         assert a[2][-1] == 3 and "validity = 'error'; step not taken" in a[1][-1][1]
         assert first in a[1][-1][1]
     else:
-        assert a[1] == [] and set(a[2]) == {0}
+        assert not any("validity" in m for _, m in a[1]) and set(a[2]) == {0}
     err = relative_difference(a[0], b[0], REAL_OUTPUTS)
     print(f"worst relative difference native vs pythonfmu: {max(err.values()):.3g}")
     assert max(err.values()) <= RTOL, err
+
+
+def validity_replay(fmus, which, params, plan, dt=0.01):
+    """Run ``plan``: ('step', n) doSteps (recording the outputs, the fmi2 status and the
+    messages of each), ('save', name), ('restore', name) (fmi2GetFMUstate/SetFMUstate, also
+    from the error state).  Returns the list of (outputs, status, messages) per step."""
+    log = Logged()
+    s = open_slave(fmus[which], fmus["unzipped"][which], f"replay_{which}", log=log, init=False)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    for k, v in params.items():
+        (s.setString if isinstance(v, str) else s.setReal)([s.vr[k]], [v])
+    s.exitInitializationMode()
+    t, saved, out = 0.0, {}, []
+    for what, arg in plan:
+        if what == "save":
+            saved[arg] = (s.getFMUstate(), t)
+        elif what == "restore":
+            s.setFMUstate(saved[arg][0])
+            t = saved[arg][1]
+        else:
+            for _ in range(arg):
+                before = len(log.messages)
+                status = status_of(s.doStep, t, dt)
+                msgs = [(st, m) for st, m in log.messages[before:] if st >= 1]
+                if status == 0:
+                    t += dt
+                    status = 1 if msgs else 0         # fmpy does not raise on fmi2Warning
+                out.append((np.array(s.getReal([s.vr[k] for k in REAL_OUTPUTS])), status,
+                            [m for _, m in msgs]))
+    for state, _ in saved.values():
+        s.freeFMUstate(state)
+    s.freeInstance()
+    return out
+
+
+@pytest.mark.parametrize("validity", ["warn", "error"])
+def test_memory_validity_episode_state_save_restore_and_rollback(fmus, speed, validity):
+    """radiation_model = 'memory', the deck reached at t = 1.22 s: a state saved before the
+    episode and one inside it (warn), restored (also from the error state after the rolled-back
+    step of validity = error): the native FMU gives the pythonfmu FMU's statuses, messages and
+    outputs; the replays repeat the first pass exactly, the episode memory travels with the
+    state (no second warning when restored inside the episode, the warning again when restored
+    before it) and a refused step leaves the outputs of the last good step."""
+    params = {"radiation_model": "memory", "wave_amplitude": 0.10, "wave_frequency": 4.5,
+              "forward_speed": speed, "ramp_periods": 1.0, "validity": validity}
+    plan = [("step", 100), ("save", "before"), ("step", 24), ("save", "inside"), ("step", 10),
+            ("restore", "inside"), ("step", 10), ("restore", "before"), ("step", 34)]
+    nat = validity_replay(fmus, "native", params, plan)
+    py = validity_replay(fmus, "python", params, plan)
+    assert [(st, m) for _, st, m in nat] == [(st, m) for _, st, m in py]
+    a, b = np.array([o for o, _, _ in nat]), np.array([o for o, _, _ in py])
+    err = relative_difference(a, b, REAL_OUTPUTS)
+    print(f"\nworst relative difference native vs pythonfmu: {max(err.values()):.3g}")
+    assert max(err.values()) <= RTOL, err
+    first = [i for i, (_, st, m) in enumerate(nat) if st > 0][0]
+    assert 100 < first < 124 and "the waterline reaches the deck" in nat[first][2][0]
+    if validity == "warn":                              # one episode, warned once per pass
+        warned = [i for i, (_, st, _) in enumerate(nat) if st == 1]
+        assert [nat[i][1] for i in warned] == [1, 1] and warned[0] == first
+        assert warned[1] == 144 + first - 100         # again after restoring "before" only
+        assert np.array_equal(a[134:144], a[124:134])   # restored inside: the same steps
+        assert np.array_equal(a[144:], a[100:134])
+    else:                                               # refused; the outputs of the last step
+        assert nat[first][1] == 3 and "validity = 'error'; step not taken" in nat[first][2][0]
+        assert np.array_equal(a[first], a[first - 1])
+        assert {st for _, st, _ in nat[first:144]} == {3}  # error state (also the state
+        #                                                 saved in it) until "before" restored
+        assert [st for _, st, _ in nat[144:144 + first - 100]] == [0] * (first - 100)
+        assert np.array_equal(a[144:144 + first - 100], a[100:first])   # the same steps
+        assert nat[144 + first - 100][1:] == nat[first][1:]            # and the same refusal
 
 
 def test_host_misuse_same_statuses_and_messages(fmus, speed):
