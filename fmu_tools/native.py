@@ -64,18 +64,19 @@ NOT_YET_NATIVE = frozenset()      # everything up to issues 9 and 10 is ported
 
 #: What the native memory model (radiation_model = 'memory', native/sea_model.c) refuses, in this
 #: order, from this one table (generated into variables.h as MEMORY_REFUSES): (variable, the
-#: only value allowed there, why).  The message is fmi2Error "<name> = '<value>' is not
-#: available with radiation_model = 'memory' (allowed there: ('<value>',)): <why>", the same
+#: values allowed there, why).  The message is fmi2Error "<name> = '<value>' is not
+#: available with radiation_model = 'memory' (allowed there: <values>): <why>", the same
 #: text as fmu_src/catamaran_slave.py for what the Python SeaSimulator refuses too
 #: (radiation_speed_terms); the rest are options the pythonfmu FMU has and the native kernel
 #: does not yet have with the memory model (docs/native_fmu.md).
 NOT_PORTED_TO_NATIVE_MEMORY = ("not ported to the native FMU's memory model yet (it needs {what}); "
                                "the pythonfmu FMU CatamaranMotions.fmu has it")
 MEMORY_MODEL_ONLY = (
-    ("radiation_speed_terms", "stf", None),      # None: fmu_src.sea_options' reason
-    ("hull_interaction", "full", NOT_PORTED_TO_NATIVE_MEMORY.format(
-        what="a second memory fit of the isolated demi-hull coefficients in the resource "
-             "('none') and the NNLS refit of the blend at each speed ('speed_dependent')")),
+    ("radiation_speed_terms", ("stf",), None),   # None: fmu_src.sea_options' reason
+    ("hull_interaction", ("full", "none"), NOT_PORTED_TO_NATIVE_MEMORY.format(
+        what="the non-negative least-squares refit of the blended coefficients at each forward "
+             "speed (hull_interaction = 'speed_dependent'); the resource carries the fits of "
+             "'full' and 'none' only")),
 )
 
 
@@ -142,7 +143,7 @@ def native_variables(variables):
 
 #: header: magic, byte-order mark, layout version, n_x, n_draught, n_omega, n_wavenumber
 DB_MAGIC = b"CATMDB\x00\x01"
-DB_LAYOUT_VERSION = 4
+DB_LAYOUT_VERSION = 5
 DB_ATTRIBUTES = ("n_hulls", "mass", "vcg", "pitch_radius_of_gyration", "rho", "g",
                  "design_draught", "length", "max_froude_number", "deck_height",
                  "wetdeck_height", "separation")
@@ -151,7 +152,9 @@ DB_ARRAYS = ("x", "draught", "omega", "wavenumber", "added_mass", "radiation_dam
              "added_mass_isolated", "radiation_damping_isolated", "diffraction_isolated_re",
              "diffraction_isolated_im", "waterline_beam", "section_area", "section_centroid_z")
 #: layout 4: the memory-radiation fit (fmu_src/memory_radiation.py, computed here at build time)
-#: after the arrays: n_levels and n_states (as float64), then these arrays (docs/native_fmu.md)
+#: after the arrays: n_levels and n_states (as float64), then these arrays (docs/native_fmu.md);
+#: layout 5: one such block per hull_interaction of MEMORY_FITS, in that order
+MEMORY_FITS = ("full", "none")     # hull_interaction values with a memory fit in the resource
 DB_MEMORY_ARRAYS = ("memory_levels", "memory_poles_re", "memory_poles_im", "memory_a_inf",
                     "memory_rho_re", "memory_rho_im", "memory_m_re", "memory_m_im")
 
@@ -175,19 +178,21 @@ def database_resource_bytes(db) -> bytes:
         if a is None:
             a = getattr(db, name)
         parts.append(np.ascontiguousarray(a, dtype="<f8").tobytes())
-    parts += [np.ascontiguousarray(a, dtype="<f8").tobytes() for a in memory_fit_arrays(db)]
+    parts += [np.ascontiguousarray(a, dtype="<f8").tobytes()
+              for hi in MEMORY_FITS for a in memory_fit_arrays(db, hi)]
     return b"".join(parts)
 
 
-def memory_fit_arrays(db):
-    """The memory fit of SeaSimulator as data for the native kernel: [n_levels, n_states], the
+def memory_fit_arrays(db, hull_interaction="full"):
+    """The memory fit of SeaSimulator for ``hull_interaction`` ("full": the twin sections,
+    "none": the isolated demi-hulls) as data for the native kernel: [n_levels, n_states], the
     draught levels (n_lv,), the state poles (n_x, n_s) (re, im), a_inf (n_x, n_lv) and the
     read-out rho, m (n_x, n_lv, n_s) (re, im) of RadiationFit.readout (the last state is the
     integral of V, pole 0)."""
     from fmu_src.model import HullModel  # noqa: PLC0415
     from fmu_src.sea_simulator import radiation_fit  # noqa: PLC0415
     hull = HullModel(db)
-    fit = radiation_fit(db, hull)
+    fit = radiation_fit(db, hull, hull_interaction)
     rho, m = fit.readout()
     poles = fit.state_poles
     levels = np.asarray(hull.levels, float)
@@ -268,12 +273,14 @@ def variables_header(variables, guid: str) -> str:
             f"{int(v.name not in NOT_YET_NATIVE)}}},")
     lines += ["};", "", "/* fmu_tools/native.py MEMORY_MODEL_ONLY: with radiation_model = 'memory' "
               "only these values */",
-              "typedef struct { int vr, allowed; const char *reason; } MemoryRefuses;",
+              "typedef struct { int vr, n_allowed, allowed[4]; const char *allowed_text; "
+              "const char *reason; } MemoryRefuses;",
               f"#define N_MEMORY_REFUSES {len(MEMORY_MODEL_ONLY)}",
               "static const MemoryRefuses MEMORY_REFUSES[N_MEMORY_REFUSES] = {"]
     by_name = {v.name: v for v in variables}
     for name, allowed, reason in MEMORY_MODEL_ONLY:
-        lines.append(f"    {{VR_{name}, {by_name[name].choices.index(allowed)}, "
+        idx = ", ".join(str(by_name[name].choices.index(a)) for a in allowed)
+        lines.append(f"    {{VR_{name}, {len(allowed)}, {{{idx}}}, {_c_string(repr(allowed))}, "
                      f"{_c_string(memory_refusal_reason(name, reason))}}},")
     lines += ["};", "#endif", ""]
     return "\n".join(lines)

@@ -164,11 +164,13 @@ static int check_parameters(Model *m, char *msg, size_t n) {
     if (memory_model(m)) {    /* what the memory model refuses (fmu_tools/native.py table) */
         int i;
         for (i = 0; i < N_MEMORY_REFUSES; i++) {
-            int v = MEMORY_REFUSES[i].vr;
-            if ((int)m->s.val[v] != MEMORY_REFUSES[i].allowed) {
+            int v = MEMORY_REFUSES[i].vr, a, ok = 0;
+            for (a = 0; a < MEMORY_REFUSES[i].n_allowed; a++)
+                ok |= (int)m->s.val[v] == MEMORY_REFUSES[i].allowed[a];
+            if (!ok) {
                 snprintf(msg, n, "%s = '%s' is not available with radiation_model = 'memory' "
-                         "(allowed there: ('%s',)): %s", VARS[v].name, choice(m, v),
-                         VARS[v].choices[MEMORY_REFUSES[i].allowed], MEMORY_REFUSES[i].reason);
+                         "(allowed there: %s): %s", VARS[v].name, choice(m, v),
+                         MEMORY_REFUSES[i].allowed_text, MEMORY_REFUSES[i].reason);
                 return 1;
             }
         }
@@ -237,6 +239,7 @@ static void sea_params(const Model *m, CatSeaParams *p) {   /* SeaSimulator(...)
     p->froude_krylov_form = strcmp(choice(m, VR_froude_krylov_form), "paper") == 0
                             ? CAT_FK_PAPER : CAT_FK_COMPLETE;
     p->excitation_form = (int)v[VR_excitation_form];  /* index in EXCITATION_FORMS = CAT_EXC_* */
+    p->hull_interaction = (int)v[VR_hull_interaction];  /* index in HULL_INTERACTION = CAT_HI_* */
     p->viscous_damping = strcmp(choice(m, VR_viscous_damping), "on") == 0;
     p->viscous_damping_factor = v[VR_viscous_damping_factor];
     p->validity = strcmp(choice(m, VR_validity), "error") == 0 ? CAT_VALIDITY_ERROR

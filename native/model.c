@@ -102,7 +102,7 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
         return -1;
     }
     memcpy(u, head + 8, sizeof u);
-    if (u[0] != 0x01020304u || u[1] != 4u) {
+    if (u[0] != 0x01020304u || u[1] != 5u) {
         fclose(f);
         fail_msg(err, "%s: unsupported byte order or layout version %u", path, (unsigned)u[1]);
         return -1;
@@ -120,15 +120,22 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
     fseek(f, 0, SEEK_END);
     size = ftell(f);
     expect = DB_HEADER + 8 * (count + 2);
-    if (size >= 0 && (size_t)size >= expect) {   /* layout 4: the memory fit's dimensions */
-        double dims[2];
-        fseek(f, (long)(DB_HEADER + 8 * count), SEEK_SET);
-        if (fread(dims, 8, 2, f) == 2 && dims[0] >= 2 && dims[0] <= 100000 && dims[1] >= 1
-            && dims[1] <= 100000 && dims[0] == floor(dims[0]) && dims[1] == floor(dims[1])) {
-            size_t nl = (size_t)dims[0], ns = (size_t)dims[1];
-            count += 2 + nl + 2 * nx * ns + nx * nl + 4 * nx * nl * ns;
-            db->mem_levels = (int)nl;
-            db->mem_states = (int)ns;
+    {   /* layout 5: the memory fits (full, none), each [n_levels, n_states] then its arrays */
+        int fi;
+        for (fi = 0; fi < CAT_N_MEMORY_FITS; fi++) {
+            double dims[2];
+            expect = DB_HEADER + 8 * (count + 2);
+            if (!(size >= 0 && (size_t)size >= expect)) break;
+            fseek(f, (long)(DB_HEADER + 8 * count), SEEK_SET);
+            if (fread(dims, 8, 2, f) == 2 && dims[0] >= 2 && dims[0] <= 100000 && dims[1] >= 1
+                && dims[1] <= 100000 && dims[0] == floor(dims[0]) && dims[1] == floor(dims[1])) {
+                size_t nl = (size_t)dims[0], ns = (size_t)dims[1];
+                count += 2 + nl + 2 * nx * ns + nx * nl + 4 * nx * nl * ns;
+                db->memory_fit[fi].levels = (int)nl;
+                db->memory_fit[fi].states = (int)ns;
+            } else {
+                break;
+            }
         }
         expect = DB_HEADER + 8 * count;
     }
@@ -171,17 +178,21 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
     db->waterline_beam = p; p += nx * nd;
     db->section_area = p; p += nx * nd;
     db->section_centroid_z = p; p += nx * nd;
-    if (db->mem_levels) {                     /* layout 4: the memory fit */
-        size_t nl = (size_t)db->mem_levels, ns = (size_t)db->mem_states;
-        p += 2;
-        db->mem_level = p; p += nl;
-        db->mem_pole_re = p; p += nx * ns;
-        db->mem_pole_im = p; p += nx * ns;
-        db->mem_a_inf = p; p += nx * nl;
-        db->mem_rho_re = p; p += nx * nl * ns;
-        db->mem_rho_im = p; p += nx * nl * ns;
-        db->mem_m_re = p; p += nx * nl * ns;
-        db->mem_m_im = p;
+    {   /* the memory fits */
+        int fi;
+        for (fi = 0; fi < CAT_N_MEMORY_FITS && db->memory_fit[fi].levels; fi++) {
+            CatMemoryFit *mf = &db->memory_fit[fi];
+            size_t nl = (size_t)mf->levels, ns = (size_t)mf->states;
+            p += 2;
+            mf->level = p; p += nl;
+            mf->pole_re = p; p += nx * ns;
+            mf->pole_im = p; p += nx * ns;
+            mf->a_inf = p; p += nx * nl;
+            mf->rho_re = p; p += nx * nl * ns;
+            mf->rho_im = p; p += nx * nl * ns;
+            mf->m_re = p; p += nx * nl * ns;
+            mf->m_im = p; p += nx * nl * ns;
+        }
     }
     return 0;
 }

@@ -14,6 +14,16 @@
 
 #define CAT_ERRLEN 1024
 
+/* one memory-radiation fit of the resource (layout 4/5; fmu_tools/native.py memory_fit_arrays);
+ * levels = 0: absent */
+#define CAT_N_MEMORY_FITS 2
+typedef struct {
+    int levels, states;
+    double *level, *pole_re, *pole_im;         /* (lv), (x, states) */
+    double *a_inf;                             /* (x, lv) */
+    double *rho_re, *rho_im, *m_re, *m_im;     /* (x, lv, states) */
+} CatMemoryFit;
+
 typedef struct {
     int n_x, n_d, n_omega, n_k;
     double n_hulls, mass, vcg, pitch_radius_of_gyration, rho, g, design_draught;
@@ -29,10 +39,7 @@ typedef struct {
     double *diffraction_isolated_re, *diffraction_isolated_im;
     double *waterline_beam, *section_area, *section_centroid_z;   /* (x, draught) */
     /* layout 4: the memory-radiation fit (sea.h; fmu_tools/native.py memory_fit_arrays) */
-    int mem_levels, mem_states;
-    double *mem_level, *mem_pole_re, *mem_pole_im;         /* (lv), (x, states) */
-    double *mem_a_inf;                                     /* (x, lv) */
-    double *mem_rho_re, *mem_rho_im, *mem_m_re, *mem_m_im; /* (x, lv, states) */
+    CatMemoryFit memory_fit[CAT_N_MEMORY_FITS];   /* per hull_interaction CAT_HI_FULL, _NONE */
     void *block;                               /* one allocation holding every array */
 } CatDatabase;
 

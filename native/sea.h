@@ -34,6 +34,7 @@ int cat_regular_component(double amplitude, double frequency, CatWaves *w);
 typedef struct {
     int sea_state, mode, froude_krylov_form;
     int excitation_form;            /* CAT_EXC_* (fmu_src/sea_options.py component_diffraction) */
+    int hull_interaction;           /* CAT_HI_FULL or CAT_HI_NONE: the memory fit and f_D */
     int viscous_damping;            /* 1: quadratic cross-flow drag (sea_options.CrossFlowDrag) */
     double viscous_damping_factor;
     int validity;                   /* CAT_VALIDITY_* (fmu_src/validity.py, validity.c) */

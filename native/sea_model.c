@@ -82,7 +82,8 @@ static void axis_weights(const double *axis, int n, double v, int *i0, int *i1, 
  * (SeaSimulator._radiation_tables) */
 static int radiation_tables(CatSea *s, char *err) {
     const CatDatabase *db = s->db;
-    int nx = db->n_x, nl = s->nlev, ns = db->mem_states, i, j, c;
+    const CatMemoryFit *mf = &db->memory_fit[s->p.hull_interaction];   /* full or none */
+    int nx = db->n_x, nl = s->nlev, ns = mf->states, i, j, c;
     size_t w;
     s->ns = ns;
     s->nr = 1 + 2 * ns;
@@ -95,19 +96,19 @@ static int radiation_tables(CatSea *s, char *err) {
         fail_msg(err, "out of memory");
         return -1;
     }
-    memcpy(s->pole_re, db->mem_pole_re, (size_t)nx * ns * sizeof(double));
-    memcpy(s->pole_im, db->mem_pole_im, (size_t)nx * ns * sizeof(double));
+    memcpy(s->pole_re, mf->pole_re, (size_t)nx * ns * sizeof(double));
+    memcpy(s->pole_im, mf->pole_im, (size_t)nx * ns * sizeof(double));
     for (i = 0; i < nx; i++)
         for (j = 0; j < nl; j++) {
             double *r = s->rad + ((size_t)i * nl + j) * 2 * w;
             size_t q = ((size_t)i * nl + j) * ns;
-            r[0] = db->mem_a_inf[i * nl + j];
+            r[0] = mf->a_inf[i * nl + j];
             r[1] = 0.0;
             for (c = 0; c < ns; c++) {
-                r[2 + 2 * c] = db->mem_rho_re[q + c];
-                r[3 + 2 * c] = db->mem_rho_im[q + c];
-                r[2 + 2 * ns + 2 * c] = db->mem_m_re[q + c];
-                r[3 + 2 * ns + 2 * c] = db->mem_m_im[q + c];
+                r[2 + 2 * c] = mf->rho_re[q + c];
+                r[3 + 2 * c] = mf->rho_im[q + c];
+                r[2 + 2 * ns + 2 * c] = mf->m_re[q + c];
+                r[3 + 2 * ns + 2 * c] = mf->m_im[q + c];
             }
         }
     for (i = 0; i < nx; i++)
@@ -157,7 +158,8 @@ static double along_omega(const CatDatabase *db, const double *v, int i, int c, 
     return r[i0] * (1 - tw) + r[i1] * tw;
 }
 
-/* fmu_src/sea_options.py component_diffraction with hull_interaction = "full": the sectional
+/* fmu_src/sea_options.py component_diffraction with hull_interaction "full" or "none" (the
+ * isolated demi-hull coefficients): the sectional
  * f_D (fr, fi) of component j at station i, draught c in the excitation form of the sea
  * (f_D at omega_e, at omega_0 for "zero_speed" -- the weights *wd passed --, the relative-motion
  * force for "relative_motion", scaled by omega_0/omega_e for "wave_frequency") */
@@ -169,17 +171,19 @@ static void component_diffraction(const CatSea *s, int i, int c, int j, double *
     int j0 = ix[0], j1 = ix[1], i0 = ix[4], i1 = ix[5];        /* wavenumber, omega of f_D */
     double tk = tx[0], tw = tx[2], w0 = s->sea.frequency[j];
     size_t q = (size_t)i * nd + c;
+    int iso = s->p.hull_interaction == CAT_HI_NONE;     /* blend_interaction "none": isolated */
+    const double *A33 = iso ? db->added_mass_isolated : db->added_mass;
+    const double *B33 = iso ? db->radiation_damping_isolated : db->radiation_damping;
     if (s->p.excitation_form == CAT_EXC_RELATIVE_MOTION) {    /* excitation.py, eq. per level */
         const double *FK = db->froude_krylov + q * nk;
         double fk = FK[j0] * (1 - tk) + FK[j1] * tk, a3[3], ax, B, zeta, a, b;
         int m, io0 = ix[2], io1 = ix[3];
         double two = tx[1];
-        a = along_omega(db, db->added_mass, i, c, io0, io1, two);
-        b = along_omega(db, db->radiation_damping, i, c, io0, io1, two);
+        a = along_omega(db, A33, i, c, io0, io1, two);
+        b = along_omega(db, B33, i, c, io0, io1, two);
         for (m = 0; m < 3; m++) {          /* a33 of the neighbours: d a33/dx (numpy.gradient) */
             int ii = i - 1 + m;
-            a3[m] = ii >= 0 && ii < nx ? along_omega(db, db->added_mass, ii, c, io0, io1, two)
-                                       : 0.0;
+            a3[m] = ii >= 0 && ii < nx ? along_omega(db, A33, ii, c, io0, io1, two) : 0.0;
         }
         ax = cat_gradient_x(s->hull.x, nx, i, a3);
         B = db->n_hulls * db->waterline_beam[q];
@@ -189,8 +193,8 @@ static void component_diffraction(const CatSea *s, int i, int c, int j, double *
         return;
     }
     {
-        const double *Dr = db->diffraction_re + q * no * nk;
-        const double *Di = db->diffraction_im + q * no * nk;
+        const double *Dr = (iso ? db->diffraction_isolated_re : db->diffraction_re) + q * no * nk;
+        const double *Di = (iso ? db->diffraction_isolated_im : db->diffraction_im) + q * no * nk;
         size_t a00 = (size_t)i0 * nk + j0, a01 = (size_t)i0 * nk + j1;
         size_t a10 = (size_t)i1 * nk + j0, a11 = (size_t)i1 * nk + j1;
         *fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01]) + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
@@ -427,13 +431,18 @@ int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *
     s->p = *p;
     snprintf(s->wave_table, sizeof s->wave_table, "%s", p->wave_table ? p->wave_table : "");
     s->p.wave_table = s->wave_table;
-    if (!db->mem_levels) { fail_msg(err, "the database resource has no memory fit"); return -1; }
+    if (!(p->hull_interaction >= 0 && p->hull_interaction < CAT_N_MEMORY_FITS)
+        || !db->memory_fit[p->hull_interaction].levels) {
+        fail_msg(err, "the database resource has no memory fit for this hull_interaction");
+        return -1;
+    }
     if (cat_hull_init(&s->hull, db, p->sinkage, p->trim, err) != 0) return -1;
     s->have_hull = 1;
     s->hull.froude_krylov_form = p->froude_krylov_form;
     s->nlev = s->hull.n_lv;
-    if (db->mem_levels != s->nlev) {
-        fail_msg(err, "the memory fit has %d draught levels, the hull %d", db->mem_levels,
+    if (db->memory_fit[p->hull_interaction].levels != s->nlev) {
+        fail_msg(err, "the memory fit has %d draught levels, the hull %d",
+                 db->memory_fit[p->hull_interaction].levels,
                  s->nlev);
         goto fail;
     }

@@ -644,7 +644,7 @@ def test_database_resource_follows_the_documented_layout(database, fmus):
         blob = zf.read("resources/catamaran_database.bin")
     assert blob[:8] == b"CATMDB\x00\x01"
     bom, version, nx, nd, no, nk = struct.unpack("<6I", blob[8:32])
-    assert (bom, version) == (0x01020304, 4)
+    assert (bom, version) == (0x01020304, 5)
     assert (nx, nd, no, nk) == (db.x.size, db.draught.size, db.omega.size, db.wavenumber.size)
     data = np.frombuffer(blob, dtype="<f8", offset=32)
     attrs, data = data[:12], data[12:]
@@ -669,20 +669,24 @@ def test_database_resource_follows_the_documented_layout(database, fmus):
         n = int(np.prod(shape))
         got, data = data[:n].reshape(shape), data[n:]
         assert np.array_equal(got, ref.get(name, getattr(db, name, None))), name
-    # layout 4: the memory fit of the SeaSimulator (the Python FMU computes it at load)
+    # layout 5: the memory fits of the SeaSimulator (the Python FMU computes them at load) of
+    # the twin-section and the isolated demi-hull coefficients
     from fmu_src.model import HullModel  # noqa: PLC0415
     from fmu_src.memory_radiation import fit_database  # noqa: PLC0415
     hull = HullModel(db)
-    fit = fit_database(db, hull.levels, hull._pad)
-    rho, m = fit.readout()
-    nl, ns = (int(v) for v in data[:2])
-    assert (nl, ns) == (hull.levels.size, fit.state_poles.shape[1])
-    data = data[2:]
-    for name, ref in zip(native.DB_MEMORY_ARRAYS,
-                         (hull.levels, fit.state_poles.real, fit.state_poles.imag, fit.a_inf,
-                          rho.real, rho.imag, m.real, m.imag)):
-        got, data = data[:ref.size].reshape(ref.shape), data[ref.size:]
-        assert np.array_equal(got, ref), name
+    assert native.MEMORY_FITS == ("full", "none")
+    for a33, b33 in ((db.added_mass, db.radiation_damping),
+                     (db.added_mass_isolated, db.radiation_damping_isolated)):
+        fit = fit_database(db, hull.levels, hull._pad, added_mass=a33, radiation_damping=b33)
+        rho, m = fit.readout()
+        nl, ns = (int(v) for v in data[:2])
+        assert (nl, ns) == (hull.levels.size, fit.state_poles.shape[1])
+        data = data[2:]
+        for name, ref in zip(native.DB_MEMORY_ARRAYS,
+                             (hull.levels, fit.state_poles.real, fit.state_poles.imag, fit.a_inf,
+                              rho.real, rho.imag, m.real, m.imag)):
+            got, data = data[:ref.size].reshape(ref.shape), data[ref.size:]
+            assert np.array_equal(got, ref), name
     assert data.size == 0
 
 
@@ -1142,6 +1146,21 @@ MEMORY_MATRIX = {
                                                     "viscous_damping": "on",
                                                     "excitation_form": "relative_motion"},
                                                    False),
+    # hull_interaction = 'none' (the second memory fit of the resource, isolated f_D)
+    "memory_regular_qnl_hull_none": ({"wave_amplitude": 0.04, "wave_frequency": 5.0,
+                                      "hull_interaction": "none"}, True),
+    "jonswap_linear_hull_none_Fn0": ({"sea_state": "jonswap", "significant_wave_height": 0.06,
+                                      "peak_period": 1.4, "mode": "linear",
+                                      "hull_interaction": "none"}, False),
+    "jonswap_qnl_hull_none_zero_speed_Fn0.226": ({"sea_state": "jonswap",
+                                                  "significant_wave_height": 0.08,
+                                                  "peak_period": 1.4, "wave_components": 80,
+                                                  "hull_interaction": "none",
+                                                  "excitation_form": "zero_speed"}, True),
+    "jonswap_qnl_hull_none_relative_motion_viscous_Fn0": ({
+        "sea_state": "jonswap", "significant_wave_height": 0.08, "peak_period": 1.4,
+        "wave_components": 80, "hull_interaction": "none", "excitation_form": "relative_motion",
+        "viscous_damping": "on"}, False),
     "jonswap_qnl_relative_motion_Fn0.226": ({"sea_state": "jonswap",
                                              "significant_wave_height": 0.08,
                                              "peak_period": 1.4, "wave_components": 80,
@@ -1275,7 +1294,7 @@ def test_memory_model_only_refused_by_native_naming_why(fmus, entry):
     status and message, else the pythonfmu FMU runs it."""
     from fmu_src.catamaran_slave import VARIABLES  # noqa: PLC0415
     name, allowed, reason = entry
-    value = [c for c in {v.name: v for v in VARIABLES}[name].choices if c != allowed][-1]
+    value = [c for c in {v.name: v for v in VARIABLES}[name].choices if c not in allowed][-1]
     params = {"sea_state": "jonswap", "radiation_model": "memory",
               "significant_wave_height": 0.05, "peak_period": 1.4, name: value}
     st_n, msg_n, _ = run_initialisation(fmus, "native", params)
@@ -1283,7 +1302,7 @@ def test_memory_model_only_refused_by_native_naming_why(fmus, entry):
     assert st_n[-2] == 3, (st_n, msg_n)
     why = native.memory_refusal_reason(name, reason)
     assert (f"{name} = '{value}' is not available with radiation_model = 'memory' (allowed "
-            f"there: ('{allowed}',)): {why}") in msg_n[0]
+            f"there: {allowed!r}): {why}") in msg_n[0]
     if reason is None:
         assert (st_n, msg_n) == (st_p, msg_p)
     else:
