@@ -1182,13 +1182,20 @@ def test_memory_radiation_and_irregular_seas_same_outputs_as_pythonfmu(fmus, spe
     assert (drag > 1e-3) == (params.get("viscous_damping") == "on"), drag
 
 
-@pytest.mark.parametrize("sea_state", ["jonswap", "pierson_moskowitz"])
-def test_irregular_speed_change_external_force_save_restore_serialize(fmus, speed, sea_state):
+@pytest.mark.parametrize("sea_state,options", [
+    ("jonswap", {}), ("pierson_moskowitz", {}),
+    ("jonswap", {"hull_interaction": "none", "excitation_form": "relative_motion",
+                 "viscous_damping": "on", "validity": "error"})],
+    ids=["jonswap", "pierson_moskowitz", "jonswap_options"])
+def test_irregular_speed_change_external_force_save_restore_serialize(fmus, speed, sea_state,
+                                                                      options):
     """Mid-run: a forward-speed change (excitation tables re-prepared in C, phases continuous),
     external forces, a state saved, restored and restored again from bytes (memory states
-    and phases included): both FMUs agree, the replays are exact."""
-    params = memory_params({"sea_state": sea_state, "significant_wave_height": 0.07,
-                            "peak_period": 1.4, "wave_components": 150}, True, speed)
+    and phases included), also with the memory model's options: both FMUs agree, the replays
+    are exact."""
+    params = memory_params(dict({"sea_state": sea_state, "significant_wave_height": 0.07,
+                                 "peak_period": 1.4, "wave_components": 150}, **options),
+                           True, speed)
     events = {40: [("save", None)],
               60: [("real", {"forward_speed": 0.5 * speed, "heave_force_external": 12.0,
                              "pitch_moment_external": -3.0})],
