@@ -27,6 +27,10 @@ internal RK4 step (4 stages + the outputs):
                   by get_state/set_state as in bench_irregular.py) side by side
 * sea speed change  setReal(forward_speed) + doStep alternating minus doStep: the excitation
                   tables of the 150 components re-prepared in C
+* ``--sea-options``  the native sea doStep (bare ctypes, t = 10 Tp) with the memory model's
+                  options (validity = ignore, the default warn, viscous_damping = on,
+                  hull_interaction = none, excitation_form = relative_motion), each against
+                  validity = ignore measured in the same run
 
 Every figure is the median over ``--runs`` interleaved runs of the CPU time of this process
 (``time.process_time``: independent of other load on the machine); ratios pythonfmu / native
@@ -112,7 +116,7 @@ class Bench:
             c = s.component
             t0 = CLOCK()
             for k in range(steps):
-                if fn(c, t, dt, 1):
+                if fn(c, t, dt, 1) > 1:          # fmi2Warning (a validity episode): a step
                     raise RuntimeError("fmi2DoStep failed")
                 t += dt
             cost = (CLOCK() - t0) / steps
@@ -146,6 +150,8 @@ def main(argv=None):
     p.add_argument("--steps", type=int, default=2000, help="native doSteps per run")
     p.add_argument("--database", default=None)
     p.add_argument("--no-sea", action="store_true", help="skip the irregular-sea part")
+    p.add_argument("--sea-options", action="store_true",
+                   help="also the cost of the memory model's options in the native FMU")
     a = p.parse_args(argv)
 
     build = _load_build()
@@ -220,6 +226,8 @@ def main(argv=None):
           f"(the issue's figure): {na['step'] * ISSUE_PYTHONFMU_STEP / py['step'] * 1e6:.1f} us")
     if not a.no_sea:
         sea_benchmark(build, database, db, U, a.runs, a.steps)
+    if a.sea_options:
+        sea_options_benchmark(build, database, db, U, a.runs, a.steps)
     return 0
 
 
@@ -317,6 +325,53 @@ def sea_benchmark(build, database, db, U, runs, steps):
         print(f"{label:58s} {ps} {ns} {ratio}  {goal}")
     print(f"native t = 1000 Tp / t = 10 Tp: {m['n1000'] / m['n10']:.3f}; Python SeaSimulator "
           f"step / native doStep at 10 Tp: {m['s10'] / m['n10']:.0f}x")
+
+
+def sea_options_benchmark(build, database, db, U, runs, steps):
+    """The native sea doStep with the memory model's options (module docstring)."""
+    from fmu_src.sea_simulator import SeaSimulator  # noqa: PLC0415
+    from fmu_tools import hosts  # noqa: PLC0415
+    tp = 2 * math.pi / 4.5
+    sea = {"sea_state": "jonswap", "significant_wave_height": 0.06, "peak_period": tp,
+           "wave_components": 150, "max_step_fraction": 0.15, "ramp_periods": 2.0}
+    h = SeaSimulator(db, forward_speed=U, **sea)._hmax * (1 - 1e-6)   # one internal RK4 step
+    cases = {"validity ignore": {"validity": "ignore"}, "validity warn (default)": {},
+             "viscous_damping on": {"validity": "ignore", "viscous_damping": "on"},
+             "hull_interaction none": {"validity": "ignore", "hull_interaction": "none"},
+             "excitation_form relative_motion": {"validity": "ignore",
+                                                 "excitation_form": "relative_motion"}}
+    res = {k: [] for k in cases}
+    with tempfile.TemporaryDirectory(prefix="bench_native_opt_") as tmp:
+        tmp = Path(tmp)
+        fmu = build.build_native_fmu(database, tmp / "dist")
+        unz = hosts.extract_fmu(fmu, tmp / "native")
+        inst = {}
+        for k, opt in cases.items():
+            b = Bench(fmu, unz, dict(sea, radiation_model="memory", forward_speed=U, **opt))
+            s = b.open(k.replace(" ", "_"))
+            b.init(s)
+            while s.t < 10 * tp:
+                s.doStep(s.t, h)
+                s.t += h
+            inst[k] = (b, s, s.getFMUstate(), s.t)
+        print(f"\nnative sea doStep with the memory model's options (JONSWAP, 150 components, "
+              f"QNL, Fn {FN}, t = 10 Tp, bare ctypes); {runs} runs", flush=True)
+        for _ in range(runs):
+            for k, (b, s, state, t) in inst.items():
+                s.setFMUstate(state)
+                s.t = t
+                try:
+                    res[k].append(b.do_step(s, h, steps, raw=True))
+                except RuntimeError as exc:
+                    raise RuntimeError(f"{k}: {exc} at t = {s.t}") from None
+        for b, s, state, _ in inst.values():
+            s.freeFMUstate(state)
+            s.terminate()
+            s.freeInstance()
+    m = {k: statistics.median(v) * 1e6 for k, v in res.items()}
+    base = m["validity ignore"]
+    for k, v in m.items():
+        print(f"  {k:34s} {v:8.1f} us  x {v / base:.3f}")
 
 
 if __name__ == "__main__":
