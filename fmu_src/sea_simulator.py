@@ -47,7 +47,7 @@ from .model import (MODES, OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError, Si
 from .radiation_speed import RADIATION_SPEED_TERMS
 from .sea_options import (GERRITSMA_BEUKELMAN_REASON, MEMORY_RADIATION_SPEED_TERMS,
                           CrossFlowDrag, component_diffraction, has_speed_terms,
-                          radiation_coefficients, with_candidate_poles)
+                          radiation_coefficients_and_infinite, with_candidate_poles)
 from .sea_state import SEA_STATES, make_sea
 from .validity import (BREAKING_STEEPNESS, SEA_STATE_STEEPNESS, ValidityMonitor,
                        breaking_steepness_problem)
@@ -67,14 +67,16 @@ _SPEED_FITS_KEPT = 8
 def radiation_fit(db: SectionDatabase, hull: HullModel, hull_interaction="full",
                   forward_speed=0.0):
     """The memory fit of ``db`` (computed once per database object and hull_interaction, at
-    load: 0.1-0.2 s); "speed_dependent": once per forward speed, on the full candidate pole set
+    load: 0.2-0.4 s); "speed_dependent": once per forward speed, on the full candidate pole set
     (fmu_src.sea_options), the last few speeds kept."""
     fits = _FITS.setdefault(db, {})
     key = (hull_interaction, float(forward_speed) if hull_interaction == "speed_dependent"
            else None)
     if key not in fits:
-        a, b = radiation_coefficients(db, hull, hull_interaction, forward_speed)
-        fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b)
+        a, b, ainf = radiation_coefficients_and_infinite(db, hull, hull_interaction,
+                                                         forward_speed)
+        fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b,
+                           added_mass_infinite=ainf)
         if hull_interaction == "speed_dependent":
             fit = with_candidate_poles(fit, float(db.omega[-1]))
             old = [k for k in fits if k[0] == "speed_dependent"]

@@ -669,15 +669,14 @@ def test_database_resource_follows_the_documented_layout(database, fmus):
         n = int(np.prod(shape))
         got, data = data[:n].reshape(shape), data[n:]
         assert np.array_equal(got, ref.get(name, getattr(db, name, None))), name
-    # layout 5: the memory fits of the SeaSimulator (the Python FMU computes them at load) of
-    # the twin-section and the isolated demi-hull coefficients
+    # layout 5: the memory fits the SeaSimulator computes at load (radiation_fit: what the
+    # pythonfmu FMU uses) of the twin-section and the isolated demi-hull coefficients
     from fmu_src.model import HullModel  # noqa: PLC0415
-    from fmu_src.memory_radiation import fit_database  # noqa: PLC0415
+    from fmu_src.sea_simulator import radiation_fit  # noqa: PLC0415
     hull = HullModel(db)
     assert native.MEMORY_FITS == ("full", "none")
-    for a33, b33 in ((db.added_mass, db.radiation_damping),
-                     (db.added_mass_isolated, db.radiation_damping_isolated)):
-        fit = fit_database(db, hull.levels, hull._pad, added_mass=a33, radiation_damping=b33)
+    for hull_interaction in native.MEMORY_FITS:
+        fit = radiation_fit(db, hull, hull_interaction)
         rho, m = fit.readout()
         nl, ns = (int(v) for v in data[:2])
         assert (nl, ns) == (hull.levels.size, fit.state_poles.shape[1])
