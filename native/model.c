@@ -102,7 +102,7 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
         return -1;
     }
     memcpy(u, head + 8, sizeof u);
-    if (u[0] != 0x01020304u || u[1] != 4u) {
+    if (u[0] != 0x01020304u || u[1] != 5u) {
         fclose(f);
         fail_msg(err, "%s: unsupported byte order or layout version %u", path, (unsigned)u[1]);
         return -1;
@@ -120,15 +120,22 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
     fseek(f, 0, SEEK_END);
     size = ftell(f);
     expect = DB_HEADER + 8 * (count + 2);
-    if (size >= 0 && (size_t)size >= expect) {   /* layout 4: the memory fit's dimensions */
-        double dims[2];
-        fseek(f, (long)(DB_HEADER + 8 * count), SEEK_SET);
-        if (fread(dims, 8, 2, f) == 2 && dims[0] >= 2 && dims[0] <= 100000 && dims[1] >= 1
-            && dims[1] <= 100000 && dims[0] == floor(dims[0]) && dims[1] == floor(dims[1])) {
-            size_t nl = (size_t)dims[0], ns = (size_t)dims[1];
-            count += 2 + nl + 2 * nx * ns + nx * nl + 4 * nx * nl * ns;
-            db->mem_levels = (int)nl;
-            db->mem_states = (int)ns;
+    {   /* layout 5: the memory fits (full, none), each [n_levels, n_states] then its arrays */
+        int fi;
+        for (fi = 0; fi < CAT_N_MEMORY_FITS; fi++) {
+            double dims[2];
+            expect = DB_HEADER + 8 * (count + 2);
+            if (!(size >= 0 && (size_t)size >= expect)) break;
+            fseek(f, (long)(DB_HEADER + 8 * count), SEEK_SET);
+            if (fread(dims, 8, 2, f) == 2 && dims[0] >= 2 && dims[0] <= 100000 && dims[1] >= 1
+                && dims[1] <= 100000 && dims[0] == floor(dims[0]) && dims[1] == floor(dims[1])) {
+                size_t nl = (size_t)dims[0], ns = (size_t)dims[1];
+                count += 2 + nl + 2 * nx * ns + nx * nl + 4 * nx * nl * ns;
+                db->memory_fit[fi].levels = (int)nl;
+                db->memory_fit[fi].states = (int)ns;
+            } else {
+                break;
+            }
         }
         expect = DB_HEADER + 8 * count;
     }
@@ -171,17 +178,21 @@ int cat_database_load(CatDatabase *db, const char *path, char *err) {
     db->waterline_beam = p; p += nx * nd;
     db->section_area = p; p += nx * nd;
     db->section_centroid_z = p; p += nx * nd;
-    if (db->mem_levels) {                     /* layout 4: the memory fit */
-        size_t nl = (size_t)db->mem_levels, ns = (size_t)db->mem_states;
-        p += 2;
-        db->mem_level = p; p += nl;
-        db->mem_pole_re = p; p += nx * ns;
-        db->mem_pole_im = p; p += nx * ns;
-        db->mem_a_inf = p; p += nx * nl;
-        db->mem_rho_re = p; p += nx * nl * ns;
-        db->mem_rho_im = p; p += nx * nl * ns;
-        db->mem_m_re = p; p += nx * nl * ns;
-        db->mem_m_im = p;
+    {   /* the memory fits */
+        int fi;
+        for (fi = 0; fi < CAT_N_MEMORY_FITS && db->memory_fit[fi].levels; fi++) {
+            CatMemoryFit *mf = &db->memory_fit[fi];
+            size_t nl = (size_t)mf->levels, ns = (size_t)mf->states;
+            p += 2;
+            mf->level = p; p += nl;
+            mf->pole_re = p; p += nx * ns;
+            mf->pole_im = p; p += nx * ns;
+            mf->a_inf = p; p += nx * nl;
+            mf->rho_re = p; p += nx * nl * ns;
+            mf->rho_im = p; p += nx * nl * ns;
+            mf->m_re = p; p += nx * nl * ns;
+            mf->m_im = p; p += nx * nl * ns;
+        }
     }
     return 0;
 }
@@ -764,6 +775,19 @@ static void blend_interaction(int form, double w, const double iso[4], double *s
     }
 }
 
+/* numpy.gradient(a, x) at station i (second order inside, first order at the ends) from the
+ * values a3 = (a[i-1], a[i], a[i+1]) (the missing ones at the ends unused) */
+double cat_gradient_x(const double *x, int nx, int i, const double a3[3]) {
+    if (nx < 2) return 0.0;
+    if (i == 0) return (a3[2] - a3[1]) / (x[1] - x[0]);
+    if (i == nx - 1) return (a3[1] - a3[0]) / (x[i] - x[i - 1]);
+    {
+        double h0 = x[i] - x[i - 1], h1 = x[i + 1] - x[i];
+        return (h0 * h0 * a3[2] - h1 * h1 * a3[0] + (h1 * h1 - h0 * h0) * a3[1])
+               / (h0 * h1 * (h0 + h1));
+    }
+}
+
 /* fmu_src/excitation.py relative_motion_diffraction (Gerritsma & Beukelman 1967): per station
  * and database level f_D = (-w0^2 a33 - i w0 (b33 - U da33/dx)) zeta*, zeta* = f_FK / (rho g
  * n Bw); da33/dx as numpy.gradient along x (second order inside, first order at the ends);
@@ -781,15 +805,11 @@ static void relative_motion_diffraction(const CatHull *h, double *lv, double U, 
             const double *a = lv + WR_A * nl + p;           /* a33 at this level, station i */
             double ax, B = db->n_hulls * db->waterline_beam[(size_t)i * nd + j], zeta;
             double *v = lv + (size_t)i * st;
-            if (nx < 2) ax = 0.0;
-            else if (i == 0) ax = (a[st] - a[0]) / (h->x[1] - h->x[0]);
-            else if (i == nx - 1)
-                ax = (a[(size_t)i * st] - a[(size_t)(i - 1) * st]) / (h->x[i] - h->x[i - 1]);
-            else {
-                double h0 = h->x[i] - h->x[i - 1], h1 = h->x[i + 1] - h->x[i];
-                ax = (h0 * h0 * a[(size_t)(i + 1) * st] - h1 * h1 * a[(size_t)(i - 1) * st]
-                      + (h1 * h1 - h0 * h0) * a[(size_t)i * st]) / (h0 * h1 * (h0 + h1));
-            }
+            double a3[3];
+            a3[0] = i > 0 ? a[(size_t)(i - 1) * st] : 0.0;
+            a3[1] = a[(size_t)i * st];
+            a3[2] = i < nx - 1 ? a[(size_t)(i + 1) * st] : 0.0;
+            ax = cat_gradient_x(h->x, nx, i, a3);
             zeta = db->waterline_beam[(size_t)i * nd + j] > 1e-9 * (bmax > 0 ? bmax : 1e-300)
                    ? v[WR_FK * nl + p] / (rg * B) : 0.0;
             v[WR_FDRE * nl + p] = -w0 * w0 * v[WR_A * nl + p] * zeta;

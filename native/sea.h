@@ -33,6 +33,11 @@ int cat_regular_component(double amplitude, double frequency, CatWaves *w);
 /* SeaSimulator parameters (its keyword arguments) */
 typedef struct {
     int sea_state, mode, froude_krylov_form;
+    int excitation_form;            /* CAT_EXC_* (fmu_src/sea_options.py component_diffraction) */
+    int hull_interaction;           /* CAT_HI_FULL or CAT_HI_NONE: the memory fit and f_D */
+    int viscous_damping;            /* 1: quadratic cross-flow drag (sea_options.CrossFlowDrag) */
+    double viscous_damping_factor;
+    int validity;                   /* CAT_VALIDITY_* (fmu_src/validity.py, validity.c) */
     double wave_amplitude, wave_frequency, significant_wave_height, peak_period;
     double peak_enhancement;
     long long wave_seed;
@@ -48,6 +53,8 @@ typedef struct {
     double wave_amplitude, wave_frequency;
     long clamp_events;
     int n_components, n_memory;
+    int validity_active[N_VC];      /* ValidityMonitor.active: condition -> last time */
+    double validity_last[N_VC];
 } CatSeaState;
 
 typedef struct {
@@ -70,9 +77,14 @@ typedef struct {
     double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
     double *wave;                   /* (n_x * n_lv, L) rows (excitation_tables) */
     double *Y_rest;                 /* (4, L) */
-    int *axis_index;                /* per component: wavenumber j0, j1, omega i0, i1 */
-    double *axis_weight;            /* per component: tk, tw */
+    int *axis_index;                /* per component: wavenumber j0, j1, omega_e i0, i1, f_D's
+                                     * omega i0, i1 */
+    double *axis_weight;            /* per component: tk, tw (omega_e), tw (f_D) */
+    double beam_max;                /* largest waterline beam (relative_motion) */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, C[4];
+    /* viscous_damping = 'on' (CrossFlowDrag): per station c = 1/2 rho C_D n Bw w and the
+     * centroid depth; the wave velocity rows W (n_x, 2n): w = W @ cs at the stations */
+    double *drag_c, *drag_ze, *drag_W;
     /* state */
     CatSeaState st;
     double *theta_ref, *Xre, *Xim;
@@ -84,6 +96,12 @@ typedef struct {
     int cs_valid;                   /* cs, cq hold the time vectors at cs_t (and cs_tref) */
     double cs_t, cs_tref;
     void *snapshot;                 /* cat_sea_state_size bytes: rollback of a failed step */
+    /* validity (SeaSimulator.validity_wave): the steepness message of the sea ("" if none),
+     * zeta at the stations, the new episodes' warnings of the last step (validity = 'warn') */
+    char steepness[CAT_VALIDITY_MSGLEN];
+    double *zeta;
+    int n_validity_messages;
+    char validity_messages[N_VC][CAT_VALIDITY_MSGLEN];
 } CatSea;
 
 int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *err);

@@ -18,6 +18,8 @@
 #include <string.h>
 
 #include "sea.h"
+#include "validity.h"
+#include "viscous.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -80,7 +82,8 @@ static void axis_weights(const double *axis, int n, double v, int *i0, int *i1, 
  * (SeaSimulator._radiation_tables) */
 static int radiation_tables(CatSea *s, char *err) {
     const CatDatabase *db = s->db;
-    int nx = db->n_x, nl = s->nlev, ns = db->mem_states, i, j, c;
+    const CatMemoryFit *mf = &db->memory_fit[s->p.hull_interaction];   /* full or none */
+    int nx = db->n_x, nl = s->nlev, ns = mf->states, i, j, c;
     size_t w;
     s->ns = ns;
     s->nr = 1 + 2 * ns;
@@ -93,19 +96,19 @@ static int radiation_tables(CatSea *s, char *err) {
         fail_msg(err, "out of memory");
         return -1;
     }
-    memcpy(s->pole_re, db->mem_pole_re, (size_t)nx * ns * sizeof(double));
-    memcpy(s->pole_im, db->mem_pole_im, (size_t)nx * ns * sizeof(double));
+    memcpy(s->pole_re, mf->pole_re, (size_t)nx * ns * sizeof(double));
+    memcpy(s->pole_im, mf->pole_im, (size_t)nx * ns * sizeof(double));
     for (i = 0; i < nx; i++)
         for (j = 0; j < nl; j++) {
             double *r = s->rad + ((size_t)i * nl + j) * 2 * w;
             size_t q = ((size_t)i * nl + j) * ns;
-            r[0] = db->mem_a_inf[i * nl + j];
+            r[0] = mf->a_inf[i * nl + j];
             r[1] = 0.0;
             for (c = 0; c < ns; c++) {
-                r[2 + 2 * c] = db->mem_rho_re[q + c];
-                r[3 + 2 * c] = db->mem_rho_im[q + c];
-                r[2 + 2 * ns + 2 * c] = db->mem_m_re[q + c];
-                r[3 + 2 * ns + 2 * c] = db->mem_m_im[q + c];
+                r[2 + 2 * c] = mf->rho_re[q + c];
+                r[3 + 2 * c] = mf->rho_im[q + c];
+                r[2 + 2 * ns + 2 * c] = mf->m_re[q + c];
+                r[3 + 2 * ns + 2 * c] = mf->m_im[q + c];
             }
         }
     for (i = 0; i < nx; i++)
@@ -131,7 +134,104 @@ static void free_speed(CatSea *s) {
     free(s->k); free(s->wave); free(s->Y_rest); free(s->axis_index); free(s->axis_weight);
     s->axis_index = NULL; s->axis_weight = NULL;
     s->k = s->we = s->amp2 = s->uq = s->Ec = s->Es = s->wave = s->Y_rest = NULL;
+    free(s->drag_c);
+    s->drag_c = s->drag_ze = s->drag_W = NULL;
     if (s->have_stat) { cat_tables_free(&s->stat); s->have_stat = 0; }
+}
+
+/* SeaSimulator._set_speed_term_vector: (U/omega_e)(-a, a) of the diffraction speed terms, 0 for
+ * the excitation forms without them (sea_options.has_speed_terms: only "paper") */
+static void set_speed_term_vector(CatSea *s) {
+    int n = s->sea.n, j, on = s->p.excitation_form == CAT_EXC_PAPER;
+    double U = s->st.forward_speed;
+    for (j = 0; j < n; j++) {
+        s->uq[j] = on ? -U / s->we[j] * s->amp2[j] : 0.0;
+        s->uq[n + j] = on ? U / s->we[j] * s->amp2[n + j] : 0.0;
+    }
+}
+
+/* a33 (or b33) of station i, draught c at the component's encounter frequency (sea_options
+ * along_omega: linear along omega, clamped) */
+static double along_omega(const CatDatabase *db, const double *v, int i, int c, int i0, int i1,
+                          double tw) {
+    const double *r = v + ((size_t)i * db->n_d + c) * db->n_omega;
+    return r[i0] * (1 - tw) + r[i1] * tw;
+}
+
+/* fmu_src/sea_options.py component_diffraction with hull_interaction "full" or "none" (the
+ * isolated demi-hull coefficients): the sectional
+ * f_D (fr, fi) of component j at station i, draught c in the excitation form of the sea
+ * (f_D at omega_e, at omega_0 for "zero_speed" -- the weights *wd passed --, the relative-motion
+ * force for "relative_motion", scaled by omega_0/omega_e for "wave_frequency") */
+static void component_diffraction(const CatSea *s, int i, int c, int j, double *fr, double *fi) {
+    const CatDatabase *db = s->db;
+    const int *ix = s->axis_index + 6 * j;
+    const double *tx = s->axis_weight + 3 * j;
+    int nk = db->n_k, no = db->n_omega, nd = db->n_d, nx = db->n_x;
+    int j0 = ix[0], j1 = ix[1], i0 = ix[4], i1 = ix[5];        /* wavenumber, omega of f_D */
+    double tk = tx[0], tw = tx[2], w0 = s->sea.frequency[j];
+    size_t q = (size_t)i * nd + c;
+    int iso = s->p.hull_interaction == CAT_HI_NONE;     /* blend_interaction "none": isolated */
+    const double *A33 = iso ? db->added_mass_isolated : db->added_mass;
+    const double *B33 = iso ? db->radiation_damping_isolated : db->radiation_damping;
+    if (s->p.excitation_form == CAT_EXC_RELATIVE_MOTION) {    /* excitation.py, eq. per level */
+        const double *FK = db->froude_krylov + q * nk;
+        double fk = FK[j0] * (1 - tk) + FK[j1] * tk, a3[3], ax, B, zeta, a, b;
+        int m, io0 = ix[2], io1 = ix[3];
+        double two = tx[1];
+        a = along_omega(db, A33, i, c, io0, io1, two);
+        b = along_omega(db, B33, i, c, io0, io1, two);
+        for (m = 0; m < 3; m++) {          /* a33 of the neighbours: d a33/dx (numpy.gradient) */
+            int ii = i - 1 + m;
+            a3[m] = ii >= 0 && ii < nx ? along_omega(db, A33, ii, c, io0, io1, two) : 0.0;
+        }
+        ax = cat_gradient_x(s->hull.x, nx, i, a3);
+        B = db->n_hulls * db->waterline_beam[q];
+        zeta = db->waterline_beam[q] > 1e-9 * s->beam_max ? fk / (db->rho * db->g * B) : 0.0;
+        *fr = -w0 * w0 * a * zeta;
+        *fi = -w0 * (b - s->st.forward_speed * ax) * zeta;
+        return;
+    }
+    {
+        const double *Dr = (iso ? db->diffraction_isolated_re : db->diffraction_re) + q * no * nk;
+        const double *Di = (iso ? db->diffraction_isolated_im : db->diffraction_im) + q * no * nk;
+        size_t a00 = (size_t)i0 * nk + j0, a01 = (size_t)i0 * nk + j1;
+        size_t a10 = (size_t)i1 * nk + j0, a11 = (size_t)i1 * nk + j1;
+        *fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01]) + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
+        *fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01]) + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
+    }
+    if (s->p.excitation_form == CAT_EXC_WAVE_FREQUENCY) {
+        double r = w0 / s->we[j];
+        *fr *= r;
+        *fi *= r;
+    }
+}
+
+/* SeaSimulator._steepness_check: the steepness message of the sea, "" if none: a regular wave
+ * H/lambda > 1/7, an irregular sea Hs/lambda_p = 2 pi Hs/(g Tp^2) > 1/15 (Hs = 4 sqrt(m0) for a
+ * table) */
+static void steepness_check(CatSea *s) {
+    const CatWaves *sea = &s->sea;
+    double g = s->db->g, hs, lam;
+    s->steepness[0] = 0;
+    if (s->p.sea_state == CAT_SEA_REGULAR) {
+        double H = 2.0 * s->st.wave_amplitude, lw = 2.0 * M_PI / s->k[0];
+        if (H / lw > BREAKING_STEEPNESS)
+            cat_steepness_message(H, lw, 0, s->steepness, sizeof s->steepness);
+        return;
+    }
+    if (s->p.sea_state == CAT_SEA_TABLE) {
+        double m0 = 0.0;
+        int j;
+        for (j = 0; j < sea->n; j++) m0 += sea->amplitude[j] * sea->amplitude[j];
+        hs = 4.0 * sqrt(m0 / 2.0);
+    } else {
+        hs = s->p.significant_wave_height;
+    }
+    lam = sea->peak_frequency > 0 ? 2.0 * M_PI * g / (sea->peak_frequency * sea->peak_frequency)
+                                  : 0.0;
+    if (lam > 0 && hs / lam > SEA_STATE_STEEPNESS)
+        cat_steepness_message(hs, lam, 1, s->steepness, sizeof s->steepness);
 }
 
 /* SeaSimulator._prepare_speed: encounter frequencies, excitation tables (excitation_tables),
@@ -165,8 +265,8 @@ static int prepare_speed(CatSea *s, char *err) {
         s->k = malloc((size_t)n * (6 + 2 * nx) * sizeof(double));
         s->wave = calloc((size_t)nx * nl * L, sizeof(double));       /* the dry level: 0 */
         s->Y_rest = malloc(4 * (size_t)L * sizeof(double));
-        s->axis_index = malloc(4 * (size_t)n * sizeof(int));
-        s->axis_weight = malloc(2 * (size_t)n * sizeof(double));
+        s->axis_index = malloc(6 * (size_t)n * sizeof(int));
+        s->axis_weight = malloc(3 * (size_t)n * sizeof(double));
         if (!s->k || !s->wave || !s->Y_rest || !s->axis_index || !s->axis_weight) {
             fail_msg(err, "out of memory");
             return -1;
@@ -184,10 +284,7 @@ static int prepare_speed(CatSea *s, char *err) {
         s->we[j] = f + f * f / g * U;
         s->amp2[j] = s->amp2[n + j] = sea->amplitude[j];
     }
-    for (j = 0; j < n; j++) {
-        s->uq[j] = -U / s->we[j] * s->amp2[j];
-        s->uq[n + j] = U / s->we[j] * s->amp2[n + j];
-    }
+    set_speed_term_vector(s);
     for (i = 0; i < nx; i++)
         for (j = 0; j < n; j++) {
             double kx = s->hull.x[i] * s->k[j];
@@ -197,12 +294,19 @@ static int prepare_speed(CatSea *s, char *err) {
     /* excitation_tables: rows (station, level) of Re, Im of f_FK e^{-ikx}, h = f_D e^{-ikx} and
      * (complete) i k m_FK e^{-ikx}; the d = 0 level zero (HullModel._pad) */
     rows = s->wave;
-    {   /* interpolation weights of every component along the wavenumber and omega axes */
+    {   /* interpolation weights of every component: wavenumber (j0, j1, tk), omega_e of the
+         * radiation coefficients (i0, i1, tw) and the omega of f_D (omega_0 for "zero_speed") */
         int *ix = s->axis_index;
         double *tx = s->axis_weight;
+        s->beam_max = 0.0;
+        for (i = 0; i < nx * nd; i++)
+            if (db->waterline_beam[i] > s->beam_max) s->beam_max = db->waterline_beam[i];
+        if (!(s->beam_max > 0)) s->beam_max = 1e-300;
         for (j = 0; j < n; j++) {
-            axis_weights(db->wavenumber, nk, s->k[j], &ix[4 * j], &ix[4 * j + 1], &tx[2 * j]);
-            axis_weights(db->omega, no, s->we[j], &ix[4 * j + 2], &ix[4 * j + 3], &tx[2 * j + 1]);
+            double wd = s->p.excitation_form == CAT_EXC_ZERO_SPEED ? sea->frequency[j] : s->we[j];
+            axis_weights(db->wavenumber, nk, s->k[j], &ix[6 * j], &ix[6 * j + 1], &tx[3 * j]);
+            axis_weights(db->omega, no, s->we[j], &ix[6 * j + 2], &ix[6 * j + 3], &tx[3 * j + 1]);
+            axis_weights(db->omega, no, wd, &ix[6 * j + 4], &ix[6 * j + 5], &tx[3 * j + 2]);
         }
         for (i = 0; i < nx; i++)               /* row by row: contiguous writes */
             for (c = 0; c < nd; c++) {
@@ -211,20 +315,12 @@ static int prepare_speed(CatSea *s, char *err) {
                 size_t q = (size_t)i * nd + c;
                 const double *FK = db->froude_krylov + q * nk;
                 const double *FM = db->froude_krylov_moment + q * nk;
-                const double *Dr = db->diffraction_re + q * no * nk;
-                const double *Di = db->diffraction_im + q * no * nk;
                 for (j = 0; j < n; j++) {
-                    int j0 = ix[4 * j], j1 = ix[4 * j + 1], i0 = ix[4 * j + 2];
-                    int i1 = ix[4 * j + 3];
-                    double tk = tx[2 * j], tw = tx[2 * j + 1];
+                    int j0 = ix[6 * j], j1 = ix[6 * j + 1];
+                    double tk = tx[3 * j];
                     double ph_c = s->Ec[(size_t)i * n + j], ph_s = s->Es[(size_t)i * n + j];
-                    double fk = FK[j0] * (1 - tk) + FK[j1] * tk;
-                    size_t a00 = (size_t)i0 * nk + j0, a01 = (size_t)i0 * nk + j1;
-                    size_t a10 = (size_t)i1 * nk + j0, a11 = (size_t)i1 * nk + j1;
-                    double fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01])
-                                + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
-                    double fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01])
-                                + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
+                    double fk = FK[j0] * (1 - tk) + FK[j1] * tk, fr, fi;
+                    component_diffraction(s, i, c, j, &fr, &fi);
                     if (lv == 0) fk = fr = fi = 0.0;
                     r[j] = fk * ph_c;                          /* f_FK e^{-ikx} */
                     r[n + j] = fk * ph_s;
@@ -260,6 +356,22 @@ static int prepare_speed(CatSea *s, char *err) {
         s->peak_we = n ? s->we[ipk] : 1.0;
         s->k_peak = pow(sea->peak_frequency, 2.0) / g;
     }
+    if (s->p.viscous_damping) {  /* hook: CrossFlowDrag (sea_options): c, W = (cw, sw) rows */
+        if (!s->drag_c) {
+            s->drag_c = malloc((size_t)nx * (2 + 2 * n) * sizeof(double));
+            if (!s->drag_c) { fail_msg(err, "out of memory"); return -1; }
+            s->drag_ze = s->drag_c + nx;
+            s->drag_W = s->drag_ze + nx;
+            cat_viscous_stations(&s->hull, s->p.viscous_damping_factor, s->drag_c, s->drag_ze);
+        }
+        for (i = 0; i < nx; i++)          /* viscous_damping.wave_velocity_rows per component */
+            for (j = 0; j < n; j++) {
+                double kj = s->k[j], x = s->hull.x[i];
+                double decay = sea->frequency[j] * exp(-kj * s->drag_ze[i]);
+                s->drag_W[(size_t)i * 2 * n + j] = -decay * sin(kj * x);
+                s->drag_W[(size_t)i * 2 * n + n + j] = -decay * cos(kj * x);
+            }
+    }
     cat_wave_frequency_range(db, U, &flo, &fhi);
     if (!s->have_stat && cat_tables_alloc(&s->stat, &s->hull) != 0) {
         fail_msg(err, "out of memory");
@@ -280,6 +392,7 @@ static int prepare_speed(CatSea *s, char *err) {
         if (pm / 2.0 > wmax) wmax = pm / 2.0;
     }
     s->hmax = s->p.max_step_fraction * 2.0 * M_PI / wmax;
+    steepness_check(s);
     return 0;
 }
 
@@ -306,7 +419,7 @@ void cat_sea_free(CatSea *s) {
     cat_waves_free(&s->sea);
     free(s->rad); free(s->rad_rest); free(s->pole_re); free(s->pole_im); free(s->wb);
     free(s->theta_ref); free(s->phase0); free(s->work); free((void *)s->lev_row);
-    free(s->snapshot);
+    free(s->snapshot); free(s->zeta);
     memset(s, 0, sizeof *s);
 }
 
@@ -318,13 +431,18 @@ int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *
     s->p = *p;
     snprintf(s->wave_table, sizeof s->wave_table, "%s", p->wave_table ? p->wave_table : "");
     s->p.wave_table = s->wave_table;
-    if (!db->mem_levels) { fail_msg(err, "the database resource has no memory fit"); return -1; }
+    if (!(p->hull_interaction >= 0 && p->hull_interaction < CAT_N_MEMORY_FITS)
+        || !db->memory_fit[p->hull_interaction].levels) {
+        fail_msg(err, "the database resource has no memory fit for this hull_interaction");
+        return -1;
+    }
     if (cat_hull_init(&s->hull, db, p->sinkage, p->trim, err) != 0) return -1;
     s->have_hull = 1;
     s->hull.froude_krylov_form = p->froude_krylov_form;
     s->nlev = s->hull.n_lv;
-    if (db->mem_levels != s->nlev) {
-        fail_msg(err, "the memory fit has %d draught levels, the hull %d", db->mem_levels,
+    if (db->memory_fit[p->hull_interaction].levels != s->nlev) {
+        fail_msg(err, "the memory fit has %d draught levels, the hull %d",
+                 db->memory_fit[p->hull_interaction].levels,
                  s->nlev);
         goto fail;
     }
@@ -365,7 +483,8 @@ int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *
     /* work: cs, cq (2n each), level fractions (nx), 4 K's and S (2 nX each) */
     s->work = malloc(((size_t)4 * n + nx + 10 * (size_t)nX) * sizeof(double));
     s->lev_row = malloc((size_t)nx * sizeof(double *));
-    if (!s->theta_ref || !s->phase0 || !s->work || !s->lev_row) {
+    s->zeta = malloc((size_t)nx * sizeof(double));
+    if (!s->theta_ref || !s->phase0 || !s->work || !s->lev_row || !s->zeta) {
         fail_msg(err, "out of memory");
         goto fail;
     }
@@ -431,10 +550,8 @@ int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
     s->st.wave_amplitude = amplitude;
     for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
     for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
-    for (j = 0; j < n; j++) {
-        s->uq[j] = -s->st.forward_speed / s->we[j] * s->amp2[j];
-        s->uq[n + j] = s->st.forward_speed / s->we[j] * s->amp2[n + j];
-    }
+    set_speed_term_vector(s);
+    steepness_check(s);
     if (frequency != s->st.wave_frequency) {
         if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.forward_speed, err))
             return -1;
@@ -540,7 +657,7 @@ static void station_forces(const double *G, const double *G1, double t, const do
 #endif
 
 typedef struct {
-    double a3, a5, f3k, f3d, f5k, f5d, h3, h5, rad3, rad5, A0, A1, A2, ncl, ncs, R;
+    double a3, a5, f3k, f3d, f5k, f5d, h3, h5, rad3, rad5, A0, A1, A2, ncl, ncs, R, fv3, fv5;
 } Detail;
 
 /* _rhs: accelerations and memory-state derivatives at time t (Kre, Kim) */
@@ -552,7 +669,7 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     int nr2 = 2 * s->nr;
     double U = s->st.forward_speed, f3k, f3d, f5k, f5d, h3, h5, ncl = 0.0, ncs = 0.0;
     double A0 = 0, A1 = 0, A2 = 0, wr = 0, wxr = 0, wP = 0, eP = 0, exP = 0;
-    double rad3, rad5, r3, r5, m11, m12, m22, det;
+    double rad3, rad5, r3, r5, m11, m12, m22, det, fv3 = 0.0, fv5 = 0.0;
     double R = time_vectors(s, t);
     const double *cs = s->cs, *cq = s->cq;
     if (s->p.mode == CAT_LINEAR) {
@@ -615,6 +732,11 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
         double ainf = linear ? q[0] : q[0] + t * qs[0];
         double V = v3 - x[i] * v5 + U * y5, mu0 = 0, mu1 = 0, r0 = 0, r1 = 0, mu, r, P;
         double w = wb[i];
+        if (s->drag_c) {          /* hook: quadratic cross-flow drag on v_r = V - w (both modes) */
+            double vr = V - dot(s->drag_W + (size_t)i * n2, cs, n2), g = fabs(vr) * vr;
+            fv3 += -s->drag_c[i] * g;
+            fv5 += (x[i] * s->drag_c[i]) * g;
+        }
         for (c = 0; c < ns; c++) {
             double a = xr[c], b = xi[c];
             Kre[i * ns + c] = pr[c] * a - pi[c] * b + V;
@@ -635,8 +757,8 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     }
     rad3 = -U * A0 * v5 - wr + U * eP;             /* radiation force without -A_inf xi'' */
     rad5 = U * A1 * v5 + wxr - U * exP + U * wP;
-    r3 = f3k + f3d + h3 + s->st.ext3 + rad3;
-    r5 = f5k + f5d + h5 + s->st.ext5 + rad5;
+    r3 = f3k + f3d + h3 + s->st.ext3 + rad3 + fv3;
+    r5 = f5k + f5d + h5 + s->st.ext5 + rad5 + fv5;
     m11 = s->hull.mass + A0;
     m12 = -A1;
     m22 = s->hull.inertia + A2;
@@ -649,8 +771,32 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
     o->a5 = (m11 * r5 - m12 * r3) / det;
     o->f3k = f3k; o->f3d = f3d; o->f5k = f5k; o->f5d = f5d; o->h3 = h3; o->h5 = h5;
     o->rad3 = rad3; o->rad5 = rad5; o->A0 = A0; o->A1 = A1; o->A2 = A2;
-    o->ncl = ncl; o->ncs = ncs; o->R = R;
+    o->ncl = ncl; o->ncs = ncs; o->R = R; o->fv3 = fv3; o->fv5 = fv5;
     return 0;
+}
+
+/* ValidityMonitor.check_step with SeaSimulator.validity_wave(t): zeta at the stations (the
+ * summed, ramped components), its largest |zeta| and the sea's steepness message */
+static int validity_check(CatSea *s, double heave, double pitch, double t, char *err) {
+    int nx = s->hull.n_x, n = s->sea.n, i;
+    CatValidityWave w;
+    s->n_validity_messages = 0;
+    if (s->p.validity == CAT_VALIDITY_IGNORE) return 0;
+    time_vectors(s, t);
+    w.zr = 0.0;
+    for (i = 0; i < nx; i++) {        /* (d_rest + zeta) - d_rest as _time_terms gives it */
+        double z = dot(s->Ec + (size_t)i * n, s->cs, n) + dot(s->Es + (size_t)i * n, s->cs + n, n);
+        s->zeta[i] = (s->hull.d_rest[i] + z) - s->hull.d_rest[i];
+        if (fabs(s->zeta[i]) > w.zr) w.zr = fabs(s->zeta[i]);
+    }
+    w.hull = &s->hull;
+    w.zeta = s->zeta;
+    w.phase = w.k = 0.0;
+    w.steepness = s->steepness[0] ? s->steepness : NULL;
+    w.encounter_period = 2.0 * M_PI / s->peak_we;
+    return cat_validity_episodes(&w, s->p.validity, s->st.validity_active, s->st.validity_last,
+                                 heave, pitch, t, s->validity_messages, &s->n_validity_messages,
+                                 err);
 }
 
 int cat_sea_step(CatSea *s, double dt, char *err) {
@@ -670,6 +816,8 @@ int cat_sea_step(CatSea *s, double dt, char *err) {
     h = dt / n;
     for (i = 0; i < n; i++) {
         double t = t0 + i * h, hh = 0.5 * h, h6;
+        /* the sub-step's end as SeaSimulator.step computes it: t0 + (i+1) h, the last t0 + dt */
+        double t_next = i == n - 1 ? t0 + dt : t0 + (i + 1) * h;
         double p3, p5, q3, q5, r3, r5, s3, s5, u3, u5, w3, w5;
         if (rhs(s, t, y3, y5, v3, v5, Xr, Xi, s->Kre[0], s->Kim[0], &o1, err)) return -1;
         p3 = y3 + hh * v3; p5 = y5 + hh * v5; q3 = v3 + hh * o1.a3; q5 = v5 + hh * o1.a5;
@@ -680,7 +828,7 @@ int cat_sea_step(CatSea *s, double dt, char *err) {
         if (rhs(s, t + hh, r3, r5, s3, s5, Sr, Si, s->Kre[2], s->Kim[2], &o3, err)) return -1;
         u3 = y3 + h * s3; u5 = y5 + h * s5; w3 = v3 + h * o3.a3; w5 = v5 + h * o3.a5;
         for (k = 0; k < nX; k++) { Sr[k] = Xr[k] + h * s->Kre[2][k]; Si[k] = Xi[k] + h * s->Kim[2][k]; }
-        if (rhs(s, t + h, u3, u5, w3, w5, Sr, Si, s->Kre[3], s->Kim[3], &o4, err)) return -1;
+        if (rhs(s, t_next, u3, u5, w3, w5, Sr, Si, s->Kre[3], s->Kim[3], &o4, err)) return -1;
         h6 = h / 6.0;
         y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3);
         y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5);
@@ -699,6 +847,8 @@ int cat_sea_step(CatSea *s, double dt, char *err) {
             return -1;
         }
     }
+    /* hook: validity checks (validity.c) at the end of the step; may fail: no commit */
+    if (validity_check(s, y3, y5, t0 + dt, err) != 0) return -1;
     s->st.y[0] = y3; s->st.y[1] = y5; s->st.y[2] = v3; s->st.y[3] = v5;
     s->st.time = t0 + dt;
     return 0;
@@ -752,8 +902,8 @@ void cat_sea_outputs(CatSea *s, double o[N_OUTPUTS]) {
     o[O_PITCH_MOMENT_RADIATION] = d.rad5 + d.A1 * a3 - d.A2 * a5;
     o[O_PITCH_MOMENT_HYDROSTATIC] = d.h5;
     o[O_PITCH_MOMENT_EXTERNAL] = s->st.ext5;
-    o[O_HEAVE_FORCE_VISCOUS] = 0.0;                    /* not in the memory model */
-    o[O_PITCH_MOMENT_VISCOUS] = 0.0;
+    o[O_HEAVE_FORCE_VISCOUS] = d.fv3;
+    o[O_PITCH_MOMENT_VISCOUS] = d.fv5;
     o[O_CLAMPED_SECTIONS] = d.ncl;
     o[O_CLAMPED_SECTIONS_STATIC] = d.ncs;
     o[O_DROPPED_WAVE_ENERGY_FRACTION] = s->sea.dropped_energy_fraction;

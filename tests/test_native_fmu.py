@@ -644,7 +644,7 @@ def test_database_resource_follows_the_documented_layout(database, fmus):
         blob = zf.read("resources/catamaran_database.bin")
     assert blob[:8] == b"CATMDB\x00\x01"
     bom, version, nx, nd, no, nk = struct.unpack("<6I", blob[8:32])
-    assert (bom, version) == (0x01020304, 4)
+    assert (bom, version) == (0x01020304, 5)
     assert (nx, nd, no, nk) == (db.x.size, db.draught.size, db.omega.size, db.wavenumber.size)
     data = np.frombuffer(blob, dtype="<f8", offset=32)
     attrs, data = data[:12], data[12:]
@@ -669,20 +669,23 @@ def test_database_resource_follows_the_documented_layout(database, fmus):
         n = int(np.prod(shape))
         got, data = data[:n].reshape(shape), data[n:]
         assert np.array_equal(got, ref.get(name, getattr(db, name, None))), name
-    # layout 4: the memory fit of the SeaSimulator (the Python FMU computes it at load)
+    # layout 5: the memory fits the SeaSimulator computes at load (radiation_fit: what the
+    # pythonfmu FMU uses) of the twin-section and the isolated demi-hull coefficients
     from fmu_src.model import HullModel  # noqa: PLC0415
-    from fmu_src.memory_radiation import fit_database  # noqa: PLC0415
+    from fmu_src.sea_simulator import radiation_fit  # noqa: PLC0415
     hull = HullModel(db)
-    fit = fit_database(db, hull.levels, hull._pad)
-    rho, m = fit.readout()
-    nl, ns = (int(v) for v in data[:2])
-    assert (nl, ns) == (hull.levels.size, fit.state_poles.shape[1])
-    data = data[2:]
-    for name, ref in zip(native.DB_MEMORY_ARRAYS,
-                         (hull.levels, fit.state_poles.real, fit.state_poles.imag, fit.a_inf,
-                          rho.real, rho.imag, m.real, m.imag)):
-        got, data = data[:ref.size].reshape(ref.shape), data[ref.size:]
-        assert np.array_equal(got, ref), name
+    assert native.MEMORY_FITS == ("full", "none")
+    for hull_interaction in native.MEMORY_FITS:
+        fit = radiation_fit(db, hull, hull_interaction)
+        rho, m = fit.readout()
+        nl, ns = (int(v) for v in data[:2])
+        assert (nl, ns) == (hull.levels.size, fit.state_poles.shape[1])
+        data = data[2:]
+        for name, ref in zip(native.DB_MEMORY_ARRAYS,
+                             (hull.levels, fit.state_poles.real, fit.state_poles.imag, fit.a_inf,
+                              rho.real, rho.imag, m.real, m.imag)):
+            got, data = data[:ref.size].reshape(ref.shape), data[ref.size:]
+            assert np.array_equal(got, ref), name
     assert data.size == 0
 
 
@@ -935,6 +938,14 @@ def validity_run(fmus, which, params, n, dt=0.01):
 VALIDITY_CASES = {   # (parameters, what the first warning says)
     "steep": ({"wave_amplitude": 0.11, "wave_frequency": 6.5}, "steeper than breaking"),
     "deck": ({"wave_amplitude": 0.10, "wave_frequency": 4.5}, "the waterline reaches the deck"),
+    # radiation_model = 'memory' (SeaSimulator.validity_wave; native/sea_model.c validity_check)
+    "memory_steep": ({"radiation_model": "memory", "wave_amplitude": 0.11,
+                      "wave_frequency": 6.5}, "steeper than breaking"),
+    "memory_deck": ({"radiation_model": "memory", "wave_amplitude": 0.10, "wave_frequency": 4.5},
+                    "the waterline reaches the deck"),
+    "jonswap_steep_sea": ({"radiation_model": "memory", "sea_state": "jonswap",
+                           "significant_wave_height": 0.25, "peak_period": 1.4},
+                          "the sea state is steeper than breaking: Hs/lambda_p"),
 }
 
 
@@ -952,16 +963,88 @@ def test_validity_same_statuses_and_messages(fmus, speed, validity, case):
     assert a[2] == b[2]
     assert a[1] == b[1]
     if validity == "warn":
-        assert a[1] and all(st == 1 for st, _ in a[1]) and first in a[1][0][1]
+        found = [m for _, m in a[1] if "validity range" in m]   # (+ a dropped-energy warning)
+        assert a[1] and all(st == 1 for st, _ in a[1]) and first in found[0]
         assert a[2].count(1) >= 1 and 3 not in a[2]
     elif validity == "error":
         assert a[2][-1] == 3 and "validity = 'error'; step not taken" in a[1][-1][1]
         assert first in a[1][-1][1]
     else:
-        assert a[1] == [] and set(a[2]) == {0}
+        assert not any("validity" in m for _, m in a[1]) and set(a[2]) == {0}
     err = relative_difference(a[0], b[0], REAL_OUTPUTS)
     print(f"worst relative difference native vs pythonfmu: {max(err.values()):.3g}")
     assert max(err.values()) <= RTOL, err
+
+
+def validity_replay(fmus, which, params, plan, dt=0.01):
+    """Run ``plan``: ('step', n) doSteps (recording the outputs, the fmi2 status and the
+    messages of each), ('save', name), ('restore', name) (fmi2GetFMUstate/SetFMUstate, also
+    from the error state).  Returns the list of (outputs, status, messages) per step."""
+    log = Logged()
+    s = open_slave(fmus[which], fmus["unzipped"][which], f"replay_{which}", log=log, init=False)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    for k, v in params.items():
+        (s.setString if isinstance(v, str) else s.setReal)([s.vr[k]], [v])
+    s.exitInitializationMode()
+    t, saved, out = 0.0, {}, []
+    for what, arg in plan:
+        if what == "save":
+            saved[arg] = (s.getFMUstate(), t)
+        elif what == "restore":
+            s.setFMUstate(saved[arg][0])
+            t = saved[arg][1]
+        else:
+            for _ in range(arg):
+                before = len(log.messages)
+                status = status_of(s.doStep, t, dt)
+                msgs = [(st, m) for st, m in log.messages[before:] if st >= 1]
+                if status == 0:
+                    t += dt
+                    status = 1 if msgs else 0         # fmpy does not raise on fmi2Warning
+                out.append((np.array(s.getReal([s.vr[k] for k in REAL_OUTPUTS])), status,
+                            [m for _, m in msgs]))
+    for state, _ in saved.values():
+        s.freeFMUstate(state)
+    s.freeInstance()
+    return out
+
+
+@pytest.mark.parametrize("validity", ["warn", "error"])
+def test_memory_validity_episode_state_save_restore_and_rollback(fmus, speed, validity):
+    """radiation_model = 'memory', the deck reached at t = 1.22 s: a state saved before the
+    episode and one inside it (warn), restored (also from the error state after the rolled-back
+    step of validity = error): the native FMU gives the pythonfmu FMU's statuses, messages and
+    outputs; the replays repeat the first pass exactly, the episode memory travels with the
+    state (no second warning when restored inside the episode, the warning again when restored
+    before it) and a refused step leaves the outputs of the last good step."""
+    params = {"radiation_model": "memory", "wave_amplitude": 0.10, "wave_frequency": 4.5,
+              "forward_speed": speed, "ramp_periods": 1.0, "validity": validity}
+    plan = [("step", 100), ("save", "before"), ("step", 24), ("save", "inside"), ("step", 10),
+            ("restore", "inside"), ("step", 10), ("restore", "before"), ("step", 34)]
+    nat = validity_replay(fmus, "native", params, plan)
+    py = validity_replay(fmus, "python", params, plan)
+    assert [(st, m) for _, st, m in nat] == [(st, m) for _, st, m in py]
+    a, b = np.array([o for o, _, _ in nat]), np.array([o for o, _, _ in py])
+    err = relative_difference(a, b, REAL_OUTPUTS)
+    print(f"\nworst relative difference native vs pythonfmu: {max(err.values()):.3g}")
+    assert max(err.values()) <= RTOL, err
+    first = [i for i, (_, st, m) in enumerate(nat) if st > 0][0]
+    assert 100 < first < 124 and "the waterline reaches the deck" in nat[first][2][0]
+    if validity == "warn":                              # one episode, warned once per pass
+        warned = [i for i, (_, st, _) in enumerate(nat) if st == 1]
+        assert [nat[i][1] for i in warned] == [1, 1] and warned[0] == first
+        assert warned[1] == 144 + first - 100         # again after restoring "before" only
+        assert np.array_equal(a[134:144], a[124:134])   # restored inside: the same steps
+        assert np.array_equal(a[144:], a[100:134])
+    else:                                               # refused; the outputs of the last step
+        assert nat[first][1] == 3 and "validity = 'error'; step not taken" in nat[first][2][0]
+        assert np.array_equal(a[first], a[first - 1])
+        assert {st for _, st, _ in nat[first:144]} == {3}  # error state (also the state
+        #                                                 saved in it) until "before" restored
+        assert [st for _, st, _ in nat[144:144 + first - 100]] == [0] * (first - 100)
+        assert np.array_equal(a[144:144 + first - 100], a[100:first])   # the same steps
+        assert nat[144 + first - 100][1:] == nat[first][1:]            # and the same refusal
 
 
 def test_host_misuse_same_statuses_and_messages(fmus, speed):
@@ -1034,6 +1117,53 @@ MEMORY_MATRIX = {
                                          "significant_wave_height": 0.1, "peak_period": 1.5,
                                          "point_x": 0.6, "sinkage": 0.005,
                                          "wave_seed": 123456}, False),
+    # excitation_form (fmu_src/sea_options.py component_diffraction, native/sea_model.c)
+    "memory_regular_qnl_wave_frequency": ({"wave_amplitude": 0.04, "wave_frequency": 5.0,
+                                           "excitation_form": "wave_frequency"}, True),
+    "memory_regular_linear_relative_motion_Fn0": ({"wave_amplitude": 0.03,
+                                                   "wave_frequency": 5.5, "mode": "linear",
+                                                   "excitation_form": "relative_motion"}, False),
+    "jonswap_linear_no_speed_terms_Fn0.226": ({"sea_state": "jonswap",
+                                               "significant_wave_height": 0.06,
+                                               "peak_period": 1.4, "mode": "linear",
+                                               "excitation_form": "no_speed_terms"}, True),
+    "jonswap_qnl_zero_speed_Fn0.226": ({"sea_state": "jonswap", "significant_wave_height": 0.08,
+                                        "peak_period": 1.4, "wave_components": 80,
+                                        "excitation_form": "zero_speed"}, True),
+    # viscous_damping (fmu_src/sea_options.py CrossFlowDrag: quadratic in both modes)
+    "memory_regular_qnl_viscous_Fn0": ({"wave_amplitude": 0.04, "wave_frequency": 5.0,
+                                        "viscous_damping": "on"}, False),
+    "memory_regular_linear_viscous_factor": ({"wave_amplitude": 0.04, "wave_frequency": 5.5,
+                                              "mode": "linear", "viscous_damping": "on",
+                                              "viscous_damping_factor": 2.0}, True),
+    "jonswap_qnl_viscous_Fn0.226": ({"sea_state": "jonswap", "significant_wave_height": 0.08,
+                                     "peak_period": 1.4, "wave_components": 80,
+                                     "viscous_damping": "on"}, True),
+    "jonswap_linear_viscous_relative_motion_Fn0": ({"sea_state": "jonswap",
+                                                    "significant_wave_height": 0.06,
+                                                    "peak_period": 1.4, "mode": "linear",
+                                                    "viscous_damping": "on",
+                                                    "excitation_form": "relative_motion"},
+                                                   False),
+    # hull_interaction = 'none' (the second memory fit of the resource, isolated f_D)
+    "memory_regular_qnl_hull_none": ({"wave_amplitude": 0.04, "wave_frequency": 5.0,
+                                      "hull_interaction": "none"}, True),
+    "jonswap_linear_hull_none_Fn0": ({"sea_state": "jonswap", "significant_wave_height": 0.06,
+                                      "peak_period": 1.4, "mode": "linear",
+                                      "hull_interaction": "none"}, False),
+    "jonswap_qnl_hull_none_zero_speed_Fn0.226": ({"sea_state": "jonswap",
+                                                  "significant_wave_height": 0.08,
+                                                  "peak_period": 1.4, "wave_components": 80,
+                                                  "hull_interaction": "none",
+                                                  "excitation_form": "zero_speed"}, True),
+    "jonswap_qnl_hull_none_relative_motion_viscous_Fn0": ({
+        "sea_state": "jonswap", "significant_wave_height": 0.08, "peak_period": 1.4,
+        "wave_components": 80, "hull_interaction": "none", "excitation_form": "relative_motion",
+        "viscous_damping": "on"}, False),
+    "jonswap_qnl_relative_motion_Fn0.226": ({"sea_state": "jonswap",
+                                             "significant_wave_height": 0.08,
+                                             "peak_period": 1.4, "wave_components": 80,
+                                             "excitation_form": "relative_motion"}, True),
 }
 
 
@@ -1047,15 +1177,24 @@ def test_memory_radiation_and_irregular_seas_same_outputs_as_pythonfmu(fmus, spe
     params, moving = MEMORY_MATRIX[case]
     nat, _ = assert_agree(fmus, memory_params(params, moving, speed), 200)
     assert np.ptp(nat[:, REAL_OUTPUTS.index("heave")]) > 0
+    drag = np.abs(nat[:, REAL_OUTPUTS.index("heave_force_viscous")]).max()
+    assert (drag > 1e-3) == (params.get("viscous_damping") == "on"), drag
 
 
-@pytest.mark.parametrize("sea_state", ["jonswap", "pierson_moskowitz"])
-def test_irregular_speed_change_external_force_save_restore_serialize(fmus, speed, sea_state):
+@pytest.mark.parametrize("sea_state,options", [
+    ("jonswap", {}), ("pierson_moskowitz", {}),
+    ("jonswap", {"hull_interaction": "none", "excitation_form": "relative_motion",
+                 "viscous_damping": "on", "validity": "error"})],
+    ids=["jonswap", "pierson_moskowitz", "jonswap_options"])
+def test_irregular_speed_change_external_force_save_restore_serialize(fmus, speed, sea_state,
+                                                                      options):
     """Mid-run: a forward-speed change (excitation tables re-prepared in C, phases continuous),
     external forces, a state saved, restored and restored again from bytes (memory states
-    and phases included): both FMUs agree, the replays are exact."""
-    params = memory_params({"sea_state": sea_state, "significant_wave_height": 0.07,
-                            "peak_period": 1.4, "wave_components": 150}, True, speed)
+    and phases included), also with the memory model's options: both FMUs agree, the replays
+    are exact."""
+    params = memory_params(dict({"sea_state": sea_state, "significant_wave_height": 0.07,
+                                 "peak_period": 1.4, "wave_components": 150}, **options),
+                           True, speed)
     events = {40: [("save", None)],
               60: [("real", {"forward_speed": 0.5 * speed, "heave_force_external": 12.0,
                              "pitch_moment_external": -3.0})],
@@ -1103,8 +1242,9 @@ SEA_BAD = [
     ({"peak_enhancement": 30.0}, "peak_enhancement = 30.0 is outside"),
     ({"wave_seed": -3}, "wave_seed = -3 is outside"),
     ({"radiation_model": "frequency"}, "irregular seas need radiation_model = 'memory'"),
-    ({"viscous_damping": "on"}, "viscous_damping = 'on' is not available"),
-    ({"excitation_form": "zero_speed"}, "excitation_form = 'zero_speed' is not available"),
+    ({"radiation_speed_terms": "gerritsma_beukelman"},
+     "radiation_speed_terms = 'gerritsma_beukelman' is not available with radiation_model = "
+     "'memory' (allowed there: ('stf',)): the modified strip theory"),
     ({"forward_speed": 40.0}, "forward_speed = 40.0 m/s is outside"),
     ({"sea_state": "table", "wave_table": "/nonexistent/waves.txt"}, "is not a readable file"),
     ({"sea_state": "table", "wave_table": "OUTSIDE"}, "component(s) outside the database"),
@@ -1125,26 +1265,54 @@ def test_bad_sea_parameters_same_status_and_message(fmus, work, bad, expected):
     params = dict({"sea_state": "jonswap", "radiation_model": "memory",
                    "significant_wave_height": 0.05, "peak_period": 1.4}, **bad)
 
-    def run(which):
-        log = Logged()
-        s = open_slave(fmus[which], fmus["unzipped"][which], "bad_sea", log=log, init=False)
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        statuses = []
-        for k, v in params.items():
-            setter = (s.setString if isinstance(v, str) else
-                      s.setInteger if isinstance(v, int) else s.setReal)
-            statuses.append(status_of(setter, [s.vr[k]], [v]))
-        statuses += [status_of(s.exitInitializationMode), status_of(s.doStep, 0.0, 0.01)]
-        outputs = s.getReal([s.vr[k] for k in REAL_OUTPUTS])
-        s.freeInstance()
-        return statuses, log.errors(), outputs
-    (st_n, msg_n, out_n), (st_p, msg_p, _) = run("native"), run("python")
+    (st_n, msg_n, out_n), (st_p, msg_p, _) = (run_initialisation(fmus, w, params)
+                                              for w in ("native", "python"))
     print("\n" + "\n".join(msg_n))
     assert st_n == st_p and 3 in st_n
     assert msg_n == msg_p
     assert any(expected in m for m in msg_n), msg_n
     assert all(math.isfinite(x) for x in out_n)
+
+
+def run_initialisation(fmus, which, params):
+    """Statuses of setting ``params``, exitInitializationMode and one doStep; the error
+    messages; the outputs after them."""
+    log = Logged()
+    s = open_slave(fmus[which], fmus["unzipped"][which], "bad_sea", log=log, init=False)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    statuses = []
+    for k, v in params.items():
+        setter = (s.setString if isinstance(v, str) else
+                  s.setInteger if isinstance(v, int) else s.setReal)
+        statuses.append(status_of(setter, [s.vr[k]], [v]))
+    statuses += [status_of(s.exitInitializationMode), status_of(s.doStep, 0.0, 0.01)]
+    outputs = s.getReal([s.vr[k] for k in REAL_OUTPUTS])
+    s.freeInstance()
+    return statuses, log.errors(), outputs
+
+
+@pytest.mark.parametrize("entry", native.MEMORY_MODEL_ONLY, ids=lambda e: e[0])
+def test_memory_model_only_refused_by_native_naming_why(fmus, entry):
+    """What the native memory model does not have (fmu_tools/native.py MEMORY_MODEL_ONLY) is
+    refused at initialisation with the variable, its value, the allowed one and the reason --
+    never silently ignored; where the Python SeaSimulator refuses it too (reason None), with its
+    status and message, else the pythonfmu FMU runs it."""
+    from fmu_src.catamaran_slave import VARIABLES  # noqa: PLC0415
+    name, allowed, reason = entry
+    value = [c for c in {v.name: v for v in VARIABLES}[name].choices if c not in allowed][-1]
+    params = {"sea_state": "jonswap", "radiation_model": "memory",
+              "significant_wave_height": 0.05, "peak_period": 1.4, name: value}
+    st_n, msg_n, _ = run_initialisation(fmus, "native", params)
+    st_p, msg_p, _ = run_initialisation(fmus, "python", params)
+    assert st_n[-2] == 3, (st_n, msg_n)
+    why = native.memory_refusal_reason(name, reason)
+    assert (f"{name} = '{value}' is not available with radiation_model = 'memory' (allowed "
+            f"there: {allowed!r}): {why}") in msg_n[0]
+    if reason is None:
+        assert (st_n, msg_n) == (st_p, msg_p)
+    else:
+        assert "not ported to the native FMU" in why and set(st_p) == {0}, (st_p, msg_p)
 
 
 def test_sea_kernel_components_and_rng_equal_numpy(database, work):
