@@ -414,6 +414,14 @@ void model_exit_initialization_mode(void *model) {
     m->s.initialized = 1;
 }
 
+/* validity = 'warn': the new episodes of the step just committed, each as fmi2Warning
+ * (validity.c leaves them in the kernel; both kernels share the message buffer layout) */
+static void log_validity(Model *m, int n, char messages[][CAT_VALIDITY_MSGLEN]) {
+    int i;
+    for (i = 0; i < n; i++)
+        fmu_log(m->inst, fmi2Warning, "%s", messages[i]);
+}
+
 /* model_step with the SeaSimulator (radiation_model = 'memory'); a failed step is rolled back */
 static void sea_do_step(Model *m, double t, double dt, const double *saved_out) {
     char a[40], b[40], c[40], names[MSGLEN], e2[CAT_ERRLEN];
@@ -440,11 +448,7 @@ static void sea_do_step(Model *m, double t, double dt, const double *saved_out) 
         return;
     }
     m->s.time = t + dt;
-    {   /* validity = 'warn': the new episodes of this step, fmi2Warning (validity.c) */
-        int i;
-        for (i = 0; i < sea->n_validity_messages; i++)
-            fmu_log(m->inst, fmi2Warning, "%s", sea->validity_messages[i]);
-    }
+    log_validity(m, sea->n_validity_messages, sea->validity_messages);
 }
 
 /* GuardedSlave._do_step + CatamaranMotions.model_step */
@@ -509,11 +513,7 @@ void model_do_step(void *model, double t, double dt) {
         return;
     }
     m->s.time = t + dt;
-    {   /* validity = 'warn': the new episodes of this step, fmi2Warning (validity.c) */
-        int i;
-        for (i = 0; i < m->sim.n_validity_messages; i++)
-            fmu_log(m->inst, fmi2Warning, "%s", m->sim.validity_messages[i]);
-    }
+    log_validity(m, m->sim.n_validity_messages, m->sim.validity_messages);
 }
 
 /* ------------------------------------------------------------------ getters */
