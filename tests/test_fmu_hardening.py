@@ -26,6 +26,7 @@ from fmu_src.validity import (BREAKING_STEEPNESS, PITCH_LIMIT, ModelValidityErro
                               breaking_steepness_problem)
 from fmu_tools import hosts  # noqa: E402
 from test_fmu import database, db, fmu, ride_fmu, unzipped, work  # noqa: E402,F401 (fixtures)
+from test_fmu_infrastructure import fmucheck_path  # noqa: E402
 
 PROBE = Path(__file__).with_name("fmu_probe.py")
 
@@ -295,18 +296,6 @@ def test_fmu_validity_with_the_memory_model(unzipped):
 
 
 # ------------------------------------------------------------------------------ fmuCheck
-def fmucheck_path():
-    """FMUCHECK, else /work/shared/tools/fmucheck, else ../shared/tools/fmucheck beside the repo
-    (CI: a fresh clone with shared/ next to it)."""
-    candidates = [os.environ.get("FMUCHECK"),
-                  "/work/shared/tools/fmucheck/fmuCheck.linux64",
-                  str(ROOT.parent / "shared" / "tools" / "fmucheck" / "fmuCheck.linux64")]
-    for c in candidates:
-        if c and Path(c).is_file() and os.access(c, os.X_OK):
-            return c
-    return None
-
-
 FMUCHECK_RUNS = int(os.environ.get("FMUCHECK_RUNS", "20"))
 
 

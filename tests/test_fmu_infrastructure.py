@@ -561,3 +561,15 @@ def test_c_host_exits_cleanly_many_times(c_host, fmu, unzipped, stock_fmu, unzip
         if r.returncode != 0:
             failures.append((r.returncode, r.stdout[-300:], r.stderr[-300:]))
     assert failures == []
+
+
+def fmucheck_path():
+    """FMUCHECK, else /work/shared/tools/fmucheck, else ../shared/tools/fmucheck beside the repo
+    (CI: a fresh clone with shared/ next to it)."""
+    candidates = [os.environ.get("FMUCHECK"),
+                  "/work/shared/tools/fmucheck/fmuCheck.linux64",
+                  str(ROOT.parent / "shared" / "tools" / "fmucheck" / "fmuCheck.linux64")]
+    for c in candidates:
+        if c and Path(c).is_file() and os.access(c, os.X_OK):
+            return c
+    return None

@@ -29,11 +29,8 @@ from fmpy import read_model_description  # noqa: E402
 from fmu_src.catamaran_slave import INTEGER_OUTPUTS, REAL_OUTPUTS, VARIABLES  # noqa: E402
 from fmu_tools import hosts, model_description as mdtools, native  # noqa: E402
 from test_fmu import BUILD  # noqa: E402  (build.py loaded by path)
-from test_fmu_infrastructure import Logged, open_slave, status_of  # noqa: E402
+from test_fmu_infrastructure import Logged, fmucheck_path, open_slave, status_of  # noqa: E402
 
-#: the FMI compliance checker: ../shared/tools/fmucheck beside the repository, or $FMUCHECK
-FMUCHECK = Path(os.environ.get("FMUCHECK", ROOT.parent / "shared" / "tools" / "fmucheck"
-                               / "fmuCheck.linux64"))
 RTOL = 1e-9      # required agreement of the two FMUs (max |difference| / max |reference|)
 
 
@@ -801,10 +798,11 @@ def test_non_finite_step_is_fmi2Error_and_rolled_back(fmus, speed):
 
 # ------------------------------------------------------------------------------ hosts
 def test_fmucheck_100_runs_clean_environment(fmus, work):
-    if not FMUCHECK.is_file():
-        pytest.skip(f"fmuCheck not found at {FMUCHECK} (set FMUCHECK)")
+    checker = fmucheck_path()      # $FMUCHECK, /work/shared/..., ../shared/... beside the repo
+    if checker is None:
+        pytest.skip("fmuCheck not found: set FMUCHECK=/path/to/fmuCheck.linux64")
     for i in range(100):
-        res = subprocess.run(["/usr/bin/env", "-i", str(FMUCHECK), "-o", str(work / "fc.csv"),
+        res = subprocess.run(["/usr/bin/env", "-i", checker, "-o", str(work / "fc.csv"),
                               "-l", "3", str(fmus["native"])], capture_output=True, text=True,
                              cwd=work)
         text = res.stdout + res.stderr
