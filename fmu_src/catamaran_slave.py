@@ -33,7 +33,7 @@ from pathlib import Path
 from fmu_src.database import load_database
 from fmu_src.fmi_slave import FmuVariable, GuardedSlave, ModelError
 from fmu_src.model import MODES, Simulator, forward_speed_range, wave_frequency_range
-from fmu_src.sea_options import GERRITSMA_BEUKELMAN_REASON, MEMORY_RADIATION_SPEED_TERMS
+from fmu_src.sea_options import memory_speed_terms_problem
 from fmu_src.sea_simulator import RADIATION_MODELS, SeaSimulator
 from fmu_src.sea_state import SEA_STATES
 from fmu_src.validity import PITCH_LIMIT, VALIDITY_MODES
@@ -296,11 +296,10 @@ class CatamaranMotions(GuardedSlave):
             return [f"radiation_model = {self.radiation_model!r} is not allowed with sea_state = "
                     f"{self.sea_state!r}: irregular seas need radiation_model = 'memory' (the "
                     f"frequency-domain coefficients hold for one encounter frequency only)"]
-        if (self.radiation_model == "memory"
-                and self.radiation_speed_terms not in MEMORY_RADIATION_SPEED_TERMS):
-            return [f"radiation_speed_terms = {self.radiation_speed_terms!r} is not available "
-                    f"with radiation_model = 'memory' (allowed there: "
-                    f"{MEMORY_RADIATION_SPEED_TERMS}): {GERRITSMA_BEUKELMAN_REASON}"]
+        if self.radiation_model == "memory":
+            problem = memory_speed_terms_problem(self.radiation_speed_terms)
+            if problem:
+                return [problem]
         if self.sea_state != "regular":
             _, uhi = forward_speed_range(self.db)
             U = float(self.forward_speed)

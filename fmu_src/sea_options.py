@@ -35,7 +35,8 @@ from .irregular_excitation import along_omega, along_omega_wavenumber, axis_weig
 from .memory_radiation import basis_poles
 from .viscous_damping import ViscousDamping, wave_velocity_rows
 
-__all__ = ["MEMORY_RADIATION_SPEED_TERMS", "GERRITSMA_BEUKELMAN_REASON", "interaction_weights",
+__all__ = ["MEMORY_RADIATION_SPEED_TERMS", "GERRITSMA_BEUKELMAN_REASON",
+           "memory_speed_terms_problem", "interaction_weights",
            "radiation_coefficients", "with_candidate_poles", "component_diffraction",
            "has_speed_terms", "CrossFlowDrag"]
 
@@ -47,6 +48,15 @@ GERRITSMA_BEUKELMAN_REASON = (
     "(docs/time_domain.md 13.2)")
 
 
+def memory_speed_terms_problem(radiation_speed_terms):
+    """The refusal of ``radiation_speed_terms`` with radiation_model = 'memory' (None: allowed)."""
+    if radiation_speed_terms in MEMORY_RADIATION_SPEED_TERMS:
+        return None
+    return (f"radiation_speed_terms = {radiation_speed_terms!r} is not available with "
+            f"radiation_model = 'memory' (allowed there: {MEMORY_RADIATION_SPEED_TERMS}): "
+            f"{GERRITSMA_BEUKELMAN_REASON}")
+
+
 def interaction_weights(hull, forward_speed, omega):  # 2.5D arrival criterion per frequency
     """Weight (n_x, n) of the twin-section coefficients at every station for the 2D problems at
     the frequencies ``omega`` (n,) (:meth:`fmu_src.model.HullModel.interaction_weight`)."""
@@ -55,15 +65,10 @@ def interaction_weights(hull, forward_speed, omega):  # 2.5D arrival criterion p
 
 
 def radiation_coefficients(db, hull, hull_interaction, forward_speed):
-    """(a33, b33) (n_x, n_draught, n_omega) the memory kernels are fitted to: twin sections
-    ("full"), isolated demi-hulls ("none") or their blend with the weight at each omega of the
-    database axis at ``forward_speed`` ("speed_dependent")."""
-    return radiation_coefficients_and_infinite(db, hull, hull_interaction, forward_speed)[:2]
-
-
-def radiation_coefficients_and_infinite(db, hull, hull_interaction, forward_speed):
-    """(a33, b33, a33inf): :func:`radiation_coefficients` and the 2D solver's infinite-frequency
-    added mass that belongs to them ((n_x, n_draught) or None where the database has none:
+    """(a33, b33, a33inf) the memory kernels are fitted to: twin sections ("full"), isolated
+    demi-hulls ("none") or their blend with the weight at each omega of the database axis at
+    ``forward_speed`` ("speed_dependent"), and the 2D solver's infinite-frequency added mass
+    that belongs to them ((n_x, n_draught) or None where the database has none:
     then the fit finds a_inf).  "speed_dependent" blends a33inf with the weight at the highest
     database frequency (so that it equals "full" at U = 0, where every weight is 1)."""
     a_inf, a_inf_iso = db.added_mass_infinite, db.added_mass_infinite_isolated

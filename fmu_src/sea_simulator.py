@@ -45,9 +45,9 @@ from .model import (MODES, OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError, Si
                     _check_choice, _check_finite, lookup, ramp_factor, wave_frequency_range,
                     forward_speed_range)
 from .radiation_speed import RADIATION_SPEED_TERMS
-from .sea_options import (GERRITSMA_BEUKELMAN_REASON, MEMORY_RADIATION_SPEED_TERMS,
-                          CrossFlowDrag, component_diffraction, has_speed_terms,
-                          radiation_coefficients_and_infinite, with_candidate_poles)
+from .sea_options import (CrossFlowDrag, component_diffraction, has_speed_terms,
+                          memory_speed_terms_problem, radiation_coefficients,
+                          with_candidate_poles)
 from .sea_state import SEA_STATES, make_sea
 from .validity import (BREAKING_STEEPNESS, SEA_STATE_STEEPNESS, ValidityMonitor,
                        breaking_steepness_problem)
@@ -73,8 +73,7 @@ def radiation_fit(db: SectionDatabase, hull: HullModel, hull_interaction="full",
     key = (hull_interaction, float(forward_speed) if hull_interaction == "speed_dependent"
            else None)
     if key not in fits:
-        a, b, ainf = radiation_coefficients_and_infinite(db, hull, hull_interaction,
-                                                         forward_speed)
+        a, b, ainf = radiation_coefficients(db, hull, hull_interaction, forward_speed)
         fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b,
                            added_mass_infinite=ainf)
         if hull_interaction == "speed_dependent":
@@ -131,10 +130,9 @@ class SeaSimulator:
         _check_choice("hull_interaction", hull_interaction, HULL_INTERACTION)
         _check_choice("excitation_form", excitation_form, EXCITATION_FORMS)
         _check_choice("radiation_speed_terms", radiation_speed_terms, RADIATION_SPEED_TERMS)
-        if radiation_speed_terms not in MEMORY_RADIATION_SPEED_TERMS:
-            raise ValueError(f"radiation_speed_terms = {radiation_speed_terms!r} is not available "
-                             f"with radiation_model = 'memory' (allowed there: "
-                             f"{MEMORY_RADIATION_SPEED_TERMS}): {GERRITSMA_BEUKELMAN_REASON}")
+        problem = memory_speed_terms_problem(radiation_speed_terms)
+        if problem:
+            raise ValueError(problem)
         vdf = _check_finite("viscous_damping_factor", viscous_damping_factor)
         if vdf < 0:
             raise ValueError(f"viscous_damping_factor = {vdf} is outside the allowed range "

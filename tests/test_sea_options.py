@@ -244,7 +244,7 @@ def test_speed_dependent_equals_full_at_zero_speed_and_refits_with_speed(wigley_
     sd.set_forward_speed(U)
     cost = time.perf_counter() - t0
     assert np.array_equal(sd.memory_state, X)
-    a, b = radiation_coefficients(wigley_db, sd.hull, "speed_dependent", U)
+    a, b, _ = radiation_coefficients(wigley_db, sd.hull, "speed_dependent", U)
     lv = 1 if sd.hull.prepended_zero else 0
     _, b_fit = sd.fit.coefficients()
     used = sd.fit.used[:, lv:]
