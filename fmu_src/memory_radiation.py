@@ -24,7 +24,8 @@ the instantaneous draught.
   kernels and their transforms
 * :func:`zero_frequency_cap`  the bound held on a_fit(0)
 * :func:`passive_fit`         NNLS of one section: weights >= 0, a_inf, the samples used
-* :func:`fit_database`        every station and level (at FMU load, 0.2-0.5 s for 21 x 13)
+* :func:`fit_database`        every station and level (at FMU load, 0.2-0.5 s for 21 x 13);
+  ``method="resolved"``: the sharper fit of :mod:`fmu_src.resolved_fit` (Python API, ~10 s)
 * :class:`RadiationFit`       fitted a, b, K, a(0) and the state read-out
 * :func:`retardation_kernel`  K(t) of the database's piecewise-linear b33 (exact per segment)
 * :func:`kernel_transforms`   b(w) = int K cos, a(w) - a_inf = -(1/w) int K sin
@@ -40,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["basis_poles", "kernel_residues", "elementary_transforms", "zero_frequency_cap",
+__all__ = ["MEMORY_FITS", "basis_poles", "kernel_residues", "elementary_transforms", "zero_frequency_cap",
            "passive_fit", "RadiationFit", "fit_database", "retardation_kernel",
            "kernel_transforms", "memory_momentum_rates"]
 
@@ -51,6 +52,8 @@ SPIKE_FACTOR, SPIKE_RUN = 8.0, 2
 #: elementary-kernel grid: spacing [rad/s] up to BASIS_FINE_TO, then growing by BASIS_RATIO;
 #: damping sigma = BASIS_DAMPING x the local spacing
 BASIS_SPACING, BASIS_FINE_TO, BASIS_RATIO, BASIS_DAMPING = 0.4, 12.0, 1.06, 0.5
+#: the two fits: "smooth" (this module, the default) and "resolved" (fmu_src.resolved_fit)
+MEMORY_FITS = ("smooth", "resolved")
 #: weight of the row a_fit(0) + slack = zero_frequency_cap (in units of the a33 range)
 CAP_WEIGHT = 1.0
 
@@ -224,15 +227,18 @@ class RadiationFit:
 
 
 def fit_database(db, levels, pad, added_mass=None, radiation_damping=None,
-                 added_mass_infinite=None) -> RadiationFit:
+                 added_mass_infinite=None, method="smooth", poles=None,
+                 used=None) -> RadiationFit:
     """Fit every station and draught of ``db`` (a SectionDatabase) on the draught ``levels``;
     ``pad`` maps a (n_x, n_draught, ...) array to the levels (HullModel._pad).  ``added_mass``,
     ``radiation_damping`` (n_x, n_draught, n_omega): the coefficients to fit (default the db's;
     e.g. the isolated demi-hulls').  a_inf is ``added_mass_infinite`` (n_x, n_draught) when
     given, else the database's ``added_mass_infinite`` when the database's own a33, b33 are
     fitted and it has one, else a fitted constant (custom coefficients without their a_inf: the
-    twin sections' a_inf would not belong to them).  The non-negative least squares leave most
-    candidate kernels at weight 0; each station keeps the ones any of its draughts uses."""
+    twin sections' a_inf would not belong to them).  ``method`` "smooth": the non-negative least
+    squares on the basis of :func:`basis_poles` leave most candidate kernels at weight 0; each
+    station keeps the ones any of its draughts uses.  "resolved": :mod:`fmu_src.resolved_fit`
+    (``poles``, ``used``: a refit on the kernels and samples of another resolved fit)."""
     import time
     t0 = time.perf_counter()
     w = np.asarray(db.omega, dtype=float)
@@ -243,6 +249,11 @@ def fit_database(db, levels, pad, added_mass=None, radiation_damping=None,
     if ainf_db is None and added_mass is None and radiation_damping is None:
         ainf_db = getattr(db, "added_mass_infinite", None)
     ainf_db = None if ainf_db is None else pad(np.asarray(ainf_db, float))
+    if method == "resolved":
+        from .resolved_fit import fit_database_resolved
+        return fit_database_resolved(db, levels, a, b, ainf_db, poles, used)
+    if method != "smooth":
+        raise ValueError(f"memory_fit = {method!r} is not one of {MEMORY_FITS}")
     n_x, n_lev, n_w = a.shape
     cand = basis_poles(float(w[-1]))
     Wf = np.zeros((n_x, n_lev, cand.size))

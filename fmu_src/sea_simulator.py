@@ -40,7 +40,7 @@ from .database import SectionDatabase, load_database
 from .excitation import EXCITATION_FORMS
 from .hull_interaction import HULL_INTERACTION
 from .irregular_excitation import excitation_tables, exciting_forces, station_weight_rows
-from .memory_radiation import fit_database, memory_momentum_rates
+from .memory_radiation import MEMORY_FITS, fit_database, memory_momentum_rates
 from .model import (MODES, OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError, Simulator,
                     _check_choice, _check_finite, lookup, ramp_factor, wave_frequency_range,
                     forward_speed_range)
@@ -65,20 +65,29 @@ _SPEED_FITS_KEPT = 8
 
 
 def radiation_fit(db: SectionDatabase, hull: HullModel, hull_interaction="full",
-                  forward_speed=0.0):
-    """The memory fit of ``db`` (computed once per database object and hull_interaction, at
-    load: 0.2-0.4 s); "speed_dependent": once per forward speed, on the full candidate pole set
-    (fmu_src.sea_options), the last few speeds kept."""
+                  forward_speed=0.0, memory_fit="smooth"):
+    """The memory fit of ``db`` (computed once per database object, hull_interaction and
+    memory_fit, at load: 0.2-0.4 s smooth, ~10 s resolved); "speed_dependent": once per forward
+    speed, on kernels that do not change with the speed (smooth: the full candidate pole set,
+    fmu_src.sea_options; resolved: the kernels and samples of the "full" resolved fit), so the
+    memory states carry over a speed change; the last few speeds kept."""
     fits = _FITS.setdefault(db, {})
     key = (hull_interaction, float(forward_speed) if hull_interaction == "speed_dependent"
-           else None)
+           else None, memory_fit)
     if key not in fits:
         a, b, ainf = radiation_coefficients(db, hull, hull_interaction, forward_speed)
-        fit = fit_database(db, hull.levels, hull._pad, added_mass=a, radiation_damping=b,
-                           added_mass_infinite=ainf)
+        kw = dict(added_mass=a, radiation_damping=b, added_mass_infinite=ainf,
+                  method=memory_fit)
+        if hull_interaction == "speed_dependent" and memory_fit == "resolved":
+            full = radiation_fit(db, hull, "full", 0.0, memory_fit)
+            fit = fit_database(db, hull.levels, hull._pad, poles=full.poles, used=full.used,
+                               **kw)
+        else:
+            fit = fit_database(db, hull.levels, hull._pad, **kw)
+            if hull_interaction == "speed_dependent":
+                fit = with_candidate_poles(fit, float(db.omega[-1]))
         if hull_interaction == "speed_dependent":
-            fit = with_candidate_poles(fit, float(db.omega[-1]))
-            old = [k for k in fits if k[0] == "speed_dependent"]
+            old = [k for k in fits if k[0] == "speed_dependent" and k[2] == memory_fit]
             for k in old[:max(0, len(old) - _SPEED_FITS_KEPT + 1)]:
                 del fits[k]
         fits[key] = fit
@@ -93,7 +102,9 @@ class SeaSimulator:
     ``wave_seed``, ``wave_components``, ``wave_table`` (path).  ``max_step_fraction`` is the
     largest internal RK4 step as a fraction of the shortest period present: 2 pi / max(highest
     component encounter frequency, highest fitted pole frequency).  ``ramp_periods`` counts
-    encounter periods of the regular wave or of the spectral peak.
+    encounter periods of the regular wave or of the spectral peak.  ``memory_fit`` (Python API
+    only, not in PARAMETERS: the FMUs use "smooth"): "smooth" or "resolved", the kernel fits of
+    fmu_src.memory_radiation and fmu_src.resolved_fit (docs/time_domain.md 13.3).
     """
 
     PARAMETERS = ("sea_state", "wave_amplitude", "wave_frequency", "significant_wave_height",
@@ -115,7 +126,7 @@ class SeaSimulator:
                  max_step_fraction=0.02, point_x=0.0, froude_krylov_form="complete",
                  validity="warn", viscous_damping="off", viscous_damping_factor=1.0,
                  hull_interaction="full", excitation_form="paper", radiation_speed_terms="stf",
-                 on_validity_warning=None):
+                 memory_fit="smooth", on_validity_warning=None):
         if not isinstance(db, SectionDatabase):
             db = load_database(db)
         self.db = db
@@ -130,6 +141,7 @@ class SeaSimulator:
         _check_choice("hull_interaction", hull_interaction, HULL_INTERACTION)
         _check_choice("excitation_form", excitation_form, EXCITATION_FORMS)
         _check_choice("radiation_speed_terms", radiation_speed_terms, RADIATION_SPEED_TERMS)
+        _check_choice("memory_fit", memory_fit, MEMORY_FITS)
         problem = memory_speed_terms_problem(radiation_speed_terms)
         if problem:
             raise ValueError(problem)
@@ -162,7 +174,7 @@ class SeaSimulator:
             froude_krylov_form=froude_krylov_form, validity=validity,
             viscous_damping=viscous_damping, viscous_damping_factor=vdf,
             hull_interaction=hull_interaction, excitation_form=excitation_form,
-            radiation_speed_terms=radiation_speed_terms)
+            radiation_speed_terms=radiation_speed_terms, memory_fit=memory_fit)
         # validity checks once per step (fmu_src/validity.py), as in the regular Simulator
         self.validity = ValidityMonitor(validity, on_validity_warning).bind(db)
         p = self.params
@@ -171,7 +183,7 @@ class SeaSimulator:
         self._hull = hull = HullModel(db, p["sinkage"], p["trim"])
         self.x = hull.x
         self._fit_speed = p["forward_speed"]
-        self.fit = radiation_fit(db, hull, hull_interaction, self._fit_speed)
+        self.fit = radiation_fit(db, hull, hull_interaction, self._fit_speed, memory_fit)
         self._wb = station_weight_rows(self.x)                 # (4, n_x): w, wx, e, ex
         self._wbuf = np.empty((4, 2 * self.x.size))
         self._wbuf[:, 0::2] = self._wb
@@ -246,7 +258,8 @@ class SeaSimulator:
         p = self.params
         if p["hull_interaction"] == "speed_dependent" and U != self._fit_speed:
             # hook: blended coefficients refitted at the new speed (same poles: X carries over)
-            self.fit = radiation_fit(self.db, self._hull, "speed_dependent", U)
+            self.fit = radiation_fit(self.db, self._hull, "speed_dependent", U,
+                                     self.params["memory_fit"])
             self._fit_speed = U
             self._preparing = True             # the fast tables follow at the end
             try:
