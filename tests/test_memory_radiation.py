@@ -192,8 +192,9 @@ def test_memory_rao_against_the_database_rao(wigley_db, fn):
         assert e[outside].max() < 0.016, (name, we[outside], e[outside])
 
 
-def test_free_decay_at_zero_speed_never_gains_energy(wigley_db):
-    sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear", max_step_fraction=0.05)
+def free_decay_energies(sim, steps=600, dt=0.02):
+    """Calm-water free decay from heave 1 cm, pitch 5 mrad: the mechanical energy
+    1/2 xi'(M + A_inf)xi' + 1/2 xi C xi at the start and after each step."""
     sim.state = [0.01, 0.005, 0.0, 0.0]
     ainf = sim._rad_rest[0]
     wb = sim._wb
@@ -205,7 +206,12 @@ def test_free_decay_at_zero_speed_never_gains_energy(wigley_db):
         y = sim.state
         return 0.5 * y[2:] @ Mt @ y[2:] + 0.5 * y[:2] @ C @ y[:2]
     E0 = energy()
-    E = [energy() for _ in range(600) if sim.step(0.02) is None]
+    return E0, [energy() for _ in range(steps) if sim.step(dt) is None]
+
+
+def test_free_decay_at_zero_speed_never_gains_energy(wigley_db):
+    sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear", max_step_fraction=0.05)
+    E0, E = free_decay_energies(sim)
     assert max(E) <= E0 * (1 + 1e-9)
     assert E[-1] < 0.05 * E0                                # and it decays
 

@@ -13,7 +13,8 @@ from fmu_src.memory_radiation import elementary_transforms, kernel_residues, ker
 from fmu_src.model import wave_frequency_range
 from fmu_src.resolved_fit import LOCAL_SIGMA_MIN, MAX_POLES
 from fmu_src.sea_simulator import SeaSimulator
-from test_memory_radiation import fitted_database, steady_response, w0_for_encounter
+from test_memory_radiation import (fitted_database, free_decay_energies, steady_response,
+                                   w0_for_encounter)
 
 
 @pytest.fixture(scope="module")
@@ -137,17 +138,7 @@ def test_resolved_fit_is_stable_to_fn_0_4_and_a_free_decay_loses_energy(wigley_d
         assert np.all(env[1:] < 0.7 * env[:-1]), (fn, env)
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear", max_step_fraction=0.05,
                        memory_fit="resolved")
-    sim.state = [0.01, 0.005, 0.0, 0.0]
-    ainf, wb = sim._rad_rest[0], sim._wb
-    Mt = np.array([[sim.mass + wb[0] @ ainf, -(wb[1] @ ainf)],
-                   [-(wb[1] @ ainf), sim.pitch_inertia + (wb[0] * sim.x ** 2) @ ainf]])
-    C = sim.hull.restoring_matrix()
-
-    def energy():
-        y = sim.state
-        return 0.5 * y[2:] @ Mt @ y[2:] + 0.5 * y[:2] @ C @ y[:2]
-    E0 = energy()
-    E = [energy() for _ in range(600) if sim.step(0.02) is None]
+    E0, E = free_decay_energies(sim)
     assert max(E) <= E0 * (1 + 1e-9) and E[-1] < 0.05 * E0
 
 
