@@ -39,6 +39,7 @@ from fmu_src.sea_simulator import SeaSimulator  # noqa: E402
 from fmu_src.sea_state import jonswap_spectrum  # noqa: E402
 from bench_irregular import get_database  # noqa: E402
 from test_memory_radiation import fitted_database, w0_for_encounter  # noqa: E402
+from test_resolved_fit import unresolved_samples  # noqa: E402
 
 FITS = ("smooth", "resolved")
 
@@ -49,14 +50,7 @@ def rao_errors(db, sim, fn):
     lo, hi = wave_frequency_range(db, U)
     w0 = np.array([w0_for_encounter(float(v), U, g) for v in db.omega])
     ok = (w0 >= lo) & (w0 <= hi)
-    f = sim.fit
-    j, t = sim._level_index(sim.hull.d_rest)
-    wet = sim.hull._pad(db.radiation_damping).max(axis=-1) > 0
-    bad = np.zeros(db.omega.size, bool)
-    for i in range(f.used.shape[0]):
-        for jj, wt in ((j[i], 1 - t[i]), (j[i] + 1, t[i])):
-            if wet[i, jj] and wt > 1e-9:
-                bad |= ~f.used[i, jj]
+    bad = unresolved_samples(db, sim)
     r1 = linear_raos(db, w0[ok], U)
     r2 = linear_raos(fitted_database(db, sim), w0[ok], U)
     out = []

@@ -50,6 +50,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from fmu_tools import hosts  # noqa: E402
+
 FN, W0, ZETA0 = 0.226, 6.5, 0.03
 #: the pythonfmu FMU's doStep of 10 RK4 steps quoted in issue 11 ("about 330 us today")
 ISSUE_PYTHONFMU_STEP = 330e-6
@@ -84,13 +86,7 @@ class Bench:
         s.instantiate(loggingOn=False)
         s.setupExperiment(startTime=0.0)
         s.enterInitializationMode()
-        for k, v in self.params.items():
-            if isinstance(v, str):
-                s.setString([self.vr[k]], [v])
-            elif isinstance(v, int):
-                s.setInteger([self.vr[k]], [v])
-            else:
-                s.setReal([self.vr[k]], [v])
+        hosts.set_values(s, self.vr, self.params)
         s.exitInitializationMode()
         s.t = 0.0
 
@@ -157,7 +153,6 @@ def main(argv=None):
     build = _load_build()
     from fmu_src.database import load_database  # noqa: PLC0415
     from fmu_src.model import Simulator  # noqa: PLC0415
-    from fmu_tools import hosts  # noqa: PLC0415
     if a.database:
         database = Path(a.database)
     else:
@@ -235,7 +230,6 @@ def sea_benchmark(build, database, db, U, runs, steps):
     """One QNL RK4 step in an irregular sea with memory radiation, at t = 10 and 1000 Tp, and a
     change of forward speed (module docstring)."""
     from fmu_src.sea_simulator import SeaSimulator  # noqa: PLC0415
-    from fmu_tools import hosts  # noqa: PLC0415
     tp = 2 * math.pi / 4.5
     sea = {"sea_state": "jonswap", "significant_wave_height": 0.06, "peak_period": tp,
            "wave_components": 150, "max_step_fraction": 0.15, "ramp_periods": 2.0}
@@ -330,7 +324,6 @@ def sea_benchmark(build, database, db, U, runs, steps):
 def sea_options_benchmark(build, database, db, U, runs, steps):
     """The native sea doStep with the memory model's options (module docstring)."""
     from fmu_src.sea_simulator import SeaSimulator  # noqa: PLC0415
-    from fmu_tools import hosts  # noqa: PLC0415
     tp = 2 * math.pi / 4.5
     sea = {"sea_state": "jonswap", "significant_wave_height": 0.06, "peak_period": tp,
            "wave_components": 150, "max_step_fraction": 0.15, "ramp_periods": 2.0}

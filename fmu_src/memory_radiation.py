@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["MEMORY_FITS", "basis_poles", "kernel_residues", "elementary_transforms", "zero_frequency_cap",
-           "passive_fit", "RadiationFit", "fit_database", "retardation_kernel",
+           "passive_fit", "fit_system", "split_solution", "RadiationFit", "fit_database", "retardation_kernel",
            "kernel_transforms", "memory_momentum_rates"]
 
 #: a run of at most SPIKE_RUN consecutive samples whose fit residual exceeds SPIKE_FACTOR x the
@@ -58,11 +58,11 @@ MEMORY_FITS = ("smooth", "resolved")
 CAP_WEIGHT = 1.0
 
 
-def basis_poles(omega_max):
+def basis_poles(omega_max, spacing=BASIS_SPACING):
     """Poles p_k = -sigma_k + i Omega_k of the candidate elementary kernels: Omega_k from
-    BASIS_SPACING/2 every BASIS_SPACING rad/s to BASIS_FINE_TO, then growing by BASIS_RATIO to
+    spacing/2 every ``spacing`` rad/s to BASIS_FINE_TO, then growing by BASIS_RATIO to
     1.05 omega_max; sigma_k = BASIS_DAMPING x the local spacing (overlapping peaks in b33)."""
-    om = list(np.arange(0.5 * BASIS_SPACING, min(BASIS_FINE_TO, 1.05 * omega_max), BASIS_SPACING))
+    om = list(np.arange(0.5 * spacing, min(BASIS_FINE_TO, 1.05 * omega_max), spacing))
     while om[-1] < 1.05 * omega_max:
         om.append(om[-1] * BASIS_RATIO)
     om = np.array(om)
@@ -134,21 +134,9 @@ def passive_fit(omega, a, b, poles, a_inf=None):
     from scipy.optimize import nnls
     w = np.asarray(omega, float)
     a, b = np.asarray(a, float), np.asarray(b, float)
-    fixed = a_inf is not None
-    bk, Sk = elementary_transforms(w, poles)
     sb = max(float(np.abs(b).max()), 1e-300)
     sa = max(float(np.abs(a - (a[-1] if a_inf is None else a_inf)).max()), 1e-12 * sb)
-    a0 = 0.0 if a_inf is None else a_inf
-    cap_row = 1.0 / np.abs(poles) ** 2
-    A = np.concatenate((bk / sb, -Sk / (w[:, None] * sa)))
-    if not fixed:                                   # the a_inf column
-        col = np.concatenate((np.zeros(w.size), np.full(w.size, 1 / sa)))
-        A = np.concatenate((A, col[:, None]), axis=1)
-        cap_row = np.append(cap_row, 1.0)
-    A = np.concatenate((np.concatenate((A, np.zeros((A.shape[0], 1))), axis=1),   # slack
-                        CAP_WEIGHT * np.append(cap_row, 1.0)[None, :] / sa))
-    y = np.concatenate((b / sb, (a - a0) / sa,
-                        [CAP_WEIGHT * (zero_frequency_cap(w, a, b, a_inf) - a0) / sa]))
+    A, y, _, _ = fit_system(w, a, b, poles, a_inf, sb, sa, sa)
     used = np.ones(w.size, bool)
     for _ in range(3):
         m = np.append(np.concatenate((used, used)), True)
@@ -159,10 +147,37 @@ def passive_fit(omega, a, b, poles, a_inf=None):
         if np.array_equal(new, used):
             break
         used = new
-    sol = sol[:-1]                                  # drop the slack
-    if fixed:
-        return sol, float(a_inf), used
-    return sol[:-1], float(sol[-1]), used
+    return (*split_solution(sol, a_inf), used)
+
+
+def fit_system(w, a, b, poles, a_inf, b_scale, a_scale, cap_scale):
+    """The non-negative least-squares system of :func:`passive_fit`: rows b(w) / b_scale and
+    (a(w) - a_inf) / a_scale (scales: numbers or one per sample) and the row a_fit(0) + slack =
+    :func:`zero_frequency_cap` in units of ``cap_scale``; columns the elementary kernels, a_inf
+    (unless given) and the slack.  Returns (A, y, b_k, S_k) (:func:`elementary_transforms`)."""
+    bs = np.broadcast_to(np.asarray(b_scale, float), w.shape)
+    as_ = np.broadcast_to(np.asarray(a_scale, float), w.shape)
+    bk, Sk = elementary_transforms(w, poles)
+    a0 = 0.0 if a_inf is None else a_inf
+    cap_row = 1.0 / np.abs(poles) ** 2
+    A = np.concatenate((bk / bs[:, None], -Sk / (w[:, None] * as_[:, None])))
+    if a_inf is None:                               # the a_inf column
+        col = np.concatenate((np.zeros(w.size), 1 / as_))
+        A = np.concatenate((A, col[:, None]), axis=1)
+        cap_row = np.append(cap_row, 1.0)
+    A = np.concatenate((np.concatenate((A, np.zeros((A.shape[0], 1))), axis=1),   # slack
+                        CAP_WEIGHT * np.append(cap_row, 1.0)[None, :] / cap_scale))
+    y = np.concatenate((b / bs, (a - a0) / as_,
+                        [CAP_WEIGHT * (zero_frequency_cap(w, a, b, a_inf) - a0) / cap_scale]))
+    return A, y, bk, Sk
+
+
+def split_solution(sol, a_inf):
+    """(kernel weights, a_inf) of a :func:`fit_system` solution (the slack dropped)."""
+    sol = sol[:-1]
+    if a_inf is not None:
+        return sol, float(a_inf)
+    return sol[:-1], float(sol[-1])
 
 
 @dataclass(frozen=True)

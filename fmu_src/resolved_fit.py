@@ -31,8 +31,8 @@ import time
 
 import numpy as np
 
-from .memory_radiation import (BASIS_DAMPING, BASIS_FINE_TO, BASIS_RATIO, CAP_WEIGHT,
-                               RadiationFit, elementary_transforms, zero_frequency_cap)
+from .memory_radiation import (RadiationFit, basis_poles, elementary_transforms, fit_system,
+                               split_solution)
 
 __all__ = ["resolved_basis", "local_poles", "weighted_fit", "fit_on_poles", "refined_poles",
            "fit_station", "fit_database_resolved", "MAX_POLES"]
@@ -56,15 +56,8 @@ MAX_POLES = 160
 
 
 def resolved_basis(omega_max):
-    """Broad candidate kernels on the grids of SPACINGS (sigma = BASIS_DAMPING x spacing)."""
-    out = []
-    for h in SPACINGS:
-        om = list(np.arange(0.5 * h, min(BASIS_FINE_TO, 1.05 * omega_max), h))
-        while om[-1] < 1.05 * omega_max:
-            om.append(om[-1] * BASIS_RATIO)
-        om = np.array(om)
-        out.append(-BASIS_DAMPING * np.gradient(om) + 1j * om)
-    return np.unique(np.concatenate(out))
+    """Broad candidate kernels: memory_radiation.basis_poles on each spacing of SPACINGS."""
+    return np.unique(np.concatenate([basis_poles(omega_max, h) for h in SPACINGS]))
 
 
 def local_poles(omega, k):
@@ -91,27 +84,14 @@ def weighted_fit(omega, a, b, poles, a_inf=None, used=None):
     from scipy.optimize import nnls
     w = np.asarray(omega, float)
     a, b = np.asarray(a, float), np.asarray(b, float)
-    fixed = a_inf is not None
-    a0 = a_inf if fixed else 0.0
-    ref = a_inf if fixed else a[-1]
+    ref = a[-1] if a_inf is None else a_inf
     sb, sa = data_scales(a, b, ref)
-    rb = 1.0 / (np.abs(b) + WEIGHT_FLOOR * sb)
-    ra = 1.0 / (np.abs(a - ref) + WEIGHT_FLOOR * sa)
-    bk, Sk = elementary_transforms(w, poles)
-    cap_row = 1.0 / np.abs(poles) ** 2
-    A = np.concatenate((bk * rb[:, None], -Sk / w[:, None] * ra[:, None]))
-    if not fixed:                                   # the a_inf column
-        A = np.concatenate((A, np.concatenate((np.zeros(w.size), ra))[:, None]), axis=1)
-        cap_row = np.append(cap_row, 1.0)
-    A = np.concatenate((np.concatenate((A, np.zeros((A.shape[0], 1))), axis=1),   # slack
-                        CAP_WEIGHT * np.append(cap_row, 1.0)[None, :] / sa))
-    y = np.concatenate((b * rb, (a - a0) * ra,
-                        [CAP_WEIGHT * (zero_frequency_cap(w, a, b, a_inf) - a0) / sa]))
+    A, y, bk, Sk = fit_system(w, a, b, poles, a_inf, np.abs(b) + WEIGHT_FLOOR * sb,
+                              np.abs(a - ref) + WEIGHT_FLOOR * sa, sa)
     u = np.ones(w.size, bool) if used is None else np.asarray(used, bool)
     m = np.append(np.concatenate((u, u)), True)
     sol, _ = nnls(A[m], y[m], maxiter=50 * A.shape[1])
-    sol = sol[:-1]                                  # drop the slack
-    wts, ainf = (sol, float(a_inf)) if fixed else (sol[:-1], float(sol[-1]))
+    wts, ainf = split_solution(sol, a_inf)
     res = np.maximum(np.abs(bk @ wts - b) / sb, np.abs(ainf - (Sk @ wts) / w - a) / sa)
     return wts, ainf, np.where(u, res, 0.0)
 

@@ -1,4 +1,4 @@
-"""Helpers to run an FMU in the hosts we test: the plain C host and libcosimpy (OSP).
+"""Helpers to run an FMU in the hosts we test: fmpy slaves, the plain C host and libcosimpy (OSP).
 
 Build/test-time only.  See docs/fmu_hosts.md for the command lines.
 """
@@ -14,6 +14,21 @@ from typing import Mapping, Optional, Sequence
 
 HERE = Path(__file__).resolve().parent
 C_HOST_SOURCE = HERE / "c_host" / "fmi2_host.c"
+
+
+# ------------------------------------------------------------------------------ fmpy slaves
+def set_values(slave, vr: Mapping[str, int], values: Mapping[str, object]) -> None:
+    """Set ``values`` {name: value} on an fmpy FMU2Slave through ``vr`` {name: value reference},
+    each with the setter of its Python type (str, bool, int, else Real)."""
+    for name, v in values.items():
+        if isinstance(v, str):
+            slave.setString([vr[name]], [v])
+        elif isinstance(v, bool):
+            slave.setBoolean([vr[name]], [v])
+        elif isinstance(v, int):
+            slave.setInteger([vr[name]], [v])
+        else:
+            slave.setReal([vr[name]], [v])
 
 
 # ------------------------------------------------------------------------------ C host

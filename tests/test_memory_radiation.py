@@ -150,7 +150,8 @@ def test_kernel_of_the_database_gives_back_b33_and_a33(wigley_db):
 def test_time_domain_equals_strip_theory_of_the_fitted_coefficients(wigley_db, fn, k_omega):
     """The derivation: the memory model (mu = int r exactly) in a regular wave has the steady
     state of eqs. 6-20 (strip_theory_coefficients) with the fitted a33(w_e), b33(w_e) (w_e on a
-    database sample: no interpolation), at zero and forward speed."""
+    database sample: no interpolation), at zero and forward speed: started on that motion
+    (start_harmonic), it stays on it for 12 periods within 0.5 %."""
     g = wigley_db.g
     U = fn * math.sqrt(g * wigley_db.length)
     w0 = w0_for_encounter(float(wigley_db.omega[k_omega]), U, g)

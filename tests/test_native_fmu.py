@@ -84,15 +84,7 @@ def drive(fmus, which, params, n, dt=0.01, events=None, log=None, start_time=0.0
     s = open_slave(fmus[which], fmus["unzipped"][which], f"{which}_inst", log=log, init=False)
     s.setupExperiment(startTime=start_time)
     s.enterInitializationMode()
-    for k, v in params.items():
-        if isinstance(v, str):
-            s.setString([s.vr[k]], [v])
-        elif isinstance(v, bool):
-            s.setBoolean([s.vr[k]], [v])
-        elif isinstance(v, int):
-            s.setInteger([s.vr[k]], [v])
-        else:
-            s.setReal([s.vr[k]], [v])
+    hosts.set_values(s, s.vr, params)
     s.exitInitializationMode()
     real_vr = [s.vr[k] for k in REAL_OUTPUTS]
     int_vr = [s.vr[k] for k in INTEGER_OUTPUTS]

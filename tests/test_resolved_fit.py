@@ -17,6 +17,20 @@ from test_memory_radiation import (fitted_database, free_decay_energies, steady_
                                    w0_for_encounter)
 
 
+def unresolved_samples(db, sim):
+    """Database omega samples (n_omega,) that some wet station's fit leaves out at a draught
+    level the rest draught reads (RadiationFit.used False there)."""
+    f = sim.fit
+    j, t = sim._level_index(sim.hull.d_rest)
+    wet = sim.hull._pad(db.radiation_damping).max(axis=-1) > 0     # (n_x, n_lev)
+    out = np.zeros(db.omega.size, bool)
+    for i in range(f.used.shape[0]):
+        for jj, weight in ((j[i], 1 - t[i]), (j[i] + 1, t[i])):
+            if wet[i, jj] and weight > 1e-9:
+                out |= ~f.used[i, jj]
+    return out
+
+
 @pytest.fixture(scope="module")
 def resolved(wigley_db):
     return SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear", memory_fit="resolved")
@@ -79,15 +93,7 @@ def test_resolved_memory_rao_against_the_database_rao(wigley_db, resolved, fn):
     w0 = np.array([w0_for_encounter(float(v), U, g) for v in we])
     ok = (w0 >= lo) & (w0 <= hi)
     w0, we = w0[ok], we[ok]
-    f = resolved.fit
-    j, t = resolved._level_index(resolved.hull.d_rest)
-    wet = resolved.hull._pad(wigley_db.radiation_damping).max(axis=-1) > 0     # (n_x, n_lev)
-    unresolved = np.zeros(wigley_db.omega.size, bool)
-    for i in range(f.used.shape[0]):
-        for jj, weight in ((j[i], 1 - t[i]), (j[i] + 1, t[i])):
-            if wet[i, jj] and weight > 1e-9:          # the levels the rest draught reads
-                unresolved |= ~f.used[i, jj]
-    unresolved = unresolved[ok]
+    unresolved = unresolved_samples(wigley_db, resolved)[ok]
     r1 = linear_raos(wigley_db, w0, U)
     r2 = linear_raos(fitted_database(wigley_db, resolved), w0, U)
     for name in ("heave", "pitch"):
