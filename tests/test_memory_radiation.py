@@ -59,11 +59,11 @@ def start_harmonic(sim, H):
     sim.set_state(st)
 
 
-def steady_response(sim, n_periods=45, n_fit=5, per_period=40, start=None):
-    """First-harmonic complex amplitudes (heave, pitch) per unit wave amplitude; ``start``: begin
-    on that harmonic motion (:func:`start_harmonic`) instead of at rest."""
-    if start is not None:
-        start_harmonic(sim, start)
+def steady_response(sim, start, n_periods=12, n_fit=5, per_period=40):
+    """First-harmonic complex amplitudes (heave, pitch) per unit wave amplitude over the last
+    ``n_fit`` of ``n_periods`` periods, begun on the harmonic motion ``start``
+    (:func:`start_harmonic`)."""
+    start_harmonic(sim, start)
     T = 2 * math.pi / sim.we[0]
     dt = T / per_period
     rows = []
