@@ -410,11 +410,14 @@ def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_
     rhs[:, :nb, 0] = nz
     rhs[:, :nb, 1:] = (1j * omega0[:, None] * e_k * nz[None, :]).T[None]
     sigma = np.linalg.solve(A, rhs)
-    phi = pot[:, :nb] @ sigma                                # potentials on the body
     weight = 2.0 * L * nz                                     # both halves of the section
-    phi3 = phi[:, :, 0]
+    phi3 = (pot[:, :nb] @ sigma[:, :, :1])[:, :, 0]          # heave potential on the body
     c3 = -rho * phi3 @ weight
-    f_d = -1j * rho * omega[:, None] * (weight @ phi[:, :, 1:])
+    # weight·(Φ_b σ) as (weight·Φ_b) σ: one row times the 49 diffraction columns instead of the
+    # (F, Nb, N) @ (F, N, 49) product; the system and its solution are unchanged, the sums
+    # regrouped (≤ 3e-15 of each variable's largest value, tests/test_database_reference.py)
+    f_d = -1j * rho * omega[:, None] * ((weight @ pot[:, :nb])[:, None, :]
+                                        @ sigma[:, :, 1:])[:, 0]
     # Haskind/STF through the heave potential: ∫φ7 n_z = −∫φ3 ∂φ0/∂n = iω0 ∫φ3 e^{kz} n_z
     f_d_h = rho * omega[:, None] * omega0[None, :] * np.einsum("fi,ki->fk", phi3,
                                                               e_k * weight[None, :])
