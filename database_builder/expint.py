@@ -192,13 +192,15 @@ def _tables():
 # ===========================================================================================
 # evaluation kernels (w in the closed upper half-plane, 1-d contiguous complex128)
 # ===========================================================================================
-def _table_nodes(w):
-    """Node index and offset h = w − z₀ for _M_SMALL ≤ max(|Re w|, Im w) < _M_BIG."""
+def _table_nodes(w, m=None):
+    """Node index and offset h = w − z₀ for _M_SMALL ≤ max(|Re w|, Im w) < _M_BIG (m: that
+    maximum when the caller has it)."""
     z0 = _tables()[0]
     x = w.real
     y = w.imag
-    m = np.abs(x)
-    np.maximum(m, y, out=m)
+    if m is None:
+        m = np.abs(x)
+        np.maximum(m, y, out=m)
     ex = np.frexp(m)[1]                       # m = f·2^ex, 1/2 <= f < 1  ->  level ex
     s = np.ldexp(float(_ND), -ex)             # ND / 2^ex
     i = x * s
@@ -302,7 +304,7 @@ def _evaluate_chunk(w, outs, coefs, want_q, want_p):
     n_mid = int(np.count_nonzero(mid))
     small = None
     if n_mid == n:                            # usual case: everything from the tables
-        node, h = _table_nodes(w)
+        node, h = _table_nodes(w, m)
         for o, c in zip(outs, coefs):
             _horner_table(c, node, h, out=o)
     elif n_mid == 0 and (small := m < _M_SMALL).all():   # everything tiny (very low frequency)
@@ -311,7 +313,7 @@ def _evaluate_chunk(w, outs, coefs, want_q, want_p):
     else:
         if 2 * n_mid >= n:                    # mostly table: evaluate all, overwrite the rest
             with np.errstate(all="ignore"):   # garbage (clipped nodes, inf/NaN) is overwritten
-                node, h = _table_nodes(w)
+                node, h = _table_nodes(w, m)
                 for o, c in zip(outs, coefs):
                     _horner_table(c, node, h, out=o)
         else:

@@ -170,20 +170,23 @@ def add_wave_influence(pot, dn, K, fy, fz, ny, nz, sources):
     nb = dn.shape[1]
     ny = np.asarray(ny, dtype=float)[None, :nb, None]
     nz = np.asarray(nz, dtype=float)[None, :nb, None]
+    # 1/K as a real factor on the (real, imaginary) pairs: what numpy's complex division by the
+    # real K (as K + 0i) computes, (a + 0·b)/K ... = a·(1/K), without its complex-division loop
+    inv_K = (1.0 / K)[..., None]
     for node_y, node_z, ia, ib in sources:
         dQ, dE, sgn, (i_f, j_p, y_part) = _wave_set(K, fy, fz, node_y, node_z, ia, ib)
         j_y = dE[:, :nb] * np.pi                                             # eq. (G3)
         j_y += dQ.imag[:, :nb]
-        j_y *= 2.0 * sgn[:nb]
+        # 2 sgn ny in one factor: the factor 2 sgn (±2 or 0) is exact, so (x·2sgn)·ny = x·(2sgn·ny)
+        j_y *= (2.0 * sgn[:nb]) * ny[0]
         if i_f.size:
             body = i_f < nb
-            j_y[:, i_f[body], j_p[body]] = 2.0 * y_part[:, body]
+            j_y[:, i_f[body], j_p[body]] = (2.0 * y_part[:, body]) * ny[0, i_f[body], 0]
         dE *= -2j * np.pi                                                    # eq. (G2): J_z
-        dE += -2.0 * dQ.real
+        dE.real -= 2.0 * dQ.real        # = dE + (−2 Re dQ): the imaginary part gains + 0 there
         del dQ
-        j_y *= ny
         dn += j_y
         del j_y
         dn += nz * dE[:, :nb]
-        dE /= K                                                              # I_w
+        dE.view(float).reshape(dE.shape + (2,))[...] *= inv_K                # I_w = J_z / K
         pot += dE
