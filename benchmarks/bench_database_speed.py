@@ -19,9 +19,11 @@ the workers), CPU time: the sections solved (the distinct section x draught task
 the twin section and the isolated demi-hull, and, by cProfile over every ``--sample``-th task,
 the Green-function influence matrices (``section._system``; of which the special function
 ``expint.exp_e1_plus_log``), the linear solves (``numpy.linalg.solve``), the Rankine parts
-(``section._influence``) and the infinite-frequency problem; then the main-process stages timed
-directly: the Froude-Krylov moments and the hydrostatics, the NetCDF write, and the start-up of
-the 2-process pool.
+(``section._influence``) and the infinite-frequency problem; then one task's four problems (twin
+and isolated, fine and coarse) and the stages of the largest one's influence matrices (P(Kw),
+e^{Kw}, the rest) and its solve, the pickling of a task's arguments and result; then the
+main-process stages timed directly: the Froude-Krylov moments and the hydrostatics, the NetCDF
+write, and the start-up of the 2-process pool.
 """
 from __future__ import annotations
 
@@ -186,6 +188,7 @@ def run_profile(sample, root=ROOT):
             ("panelling (panel_section)", "panel_section", "section")):
         c = cum(func, part)
         print(f"  {label:46s} {100 * c / sampled:5.1f} %")
+    fine_twin_stages(hull, g, stations[len(stations) // 2], g.draught[g.draught.size // 2])
     t = T()
     for st_ in hull.stations:
         for d in g.draught:
@@ -216,6 +219,64 @@ def run_profile(sample, root=ROOT):
         list(pool.map(abs, [1, 2]))
     print(f"pool start-up + one trivial task per worker + shut-down: "
           f"{time.perf_counter() - t:.3f} s wall")
+
+
+def fine_twin_stages(hull, g, st, draught, reps=5):
+    """CPU time of the four problems of one task (twin / isolated, fine / coarse) and, for the
+    largest one (the fine twin section), the stages of its influence matrices: the special
+    function P(Kw), e^{Kw}, the rest (node differences, panel directions, the sums into the
+    matrices), and its solve; then what a task costs in pickling (arguments and result)."""
+    import pickle
+    from database_builder import database as D, expint as X, section as S
+    from database_builder.hull import Station, isolated_demi_hull_contour
+    T = time.process_time
+    K = g.omega**2 / hull.g
+    yi, zi = isolated_demi_hull_contour(Station(0.0, st.y, st.z))
+
+    def best(f):
+        ts = []
+        for _ in range(reps):
+            t = T()
+            f()
+            ts.append(T() - t)
+        return 1e3 * min(ts)
+
+    print(f"one task (station x = {st.x:g} m, draught {draught:.3f} m), CPU ms, best of {reps}:")
+    for label, (y, z, sep, nb, ng, eps) in (
+            ("twin fine", (st.y, st.z, hull.separation, 2 * g.n_panels, None, g.gap_damping)),
+            ("twin coarse", (st.y, st.z, hull.separation, g.n_panels, None, g.gap_damping)),
+            ("isolated fine", (yi, zi, 0.0, g.n_panels, 0, 0.0)),
+            ("isolated coarse", (yi, zi, 0.0, g.n_panels // 2, 0, 0.0))):
+        p = S.panel_section(y, z, draught, sep, n_body=nb, n_gap=ng)
+        inf = S._influence(p)
+        t_all = best(lambda: S._solve_once(y, z, draught, sep, g.omega, g.wavenumber, hull.rho,
+                                           hull.g, nb, None, False, ng, eps))
+        t_sys = best(lambda: S._system(inf, K, eps))
+        print(f"  {label:16s} N {p.n:3d}, {p.node_y.size:3d} nodes: {t_all:6.1f} ms, of which "
+              f"the influence matrices {t_sys:5.1f} ms")
+        if label == "twin fine":
+            pot, A = S._system(inf, K, eps)
+            rhs = np.zeros((K.size, p.n, 1 + g.wavenumber.size), complex)
+            rhs[:, :p.n_body] = 1.0
+            t_solve = best(lambda: np.linalg.solve(A, rhs))
+            t_p = t_e = 0.0
+            for src in inf.sources:
+                w = (inf.fz[:, None] + src.node_z[None, :]) + 1j * np.abs(inf.fy[:, None]
+                                                                          - src.node_y[None, :])
+                Kw = K[:, None, None] * w
+                t_p += best(lambda: X.exp_e1_plus_log(Kw))
+                t_e += best(lambda: np.exp(Kw))
+            n_el = 2 * K.size * p.n * p.node_y.size
+            print(f"    influence matrices: P(Kw) {t_p:5.1f} ms, e^(Kw) {t_e:5.1f} ms, the rest "
+                  f"{t_sys - t_p - t_e:5.1f} ms ({n_el} field point x node x frequency values; "
+                  f"{1e6 * t_sys / n_el:.0f} ns each); the solve (50 right-hand sides) "
+                  f"{t_solve:5.1f} ms")
+    args = (st.y, st.z, draught, hull.separation, g.omega, g.wavenumber, hull.rho, hull.g,
+            g.n_panels, g.gap_damping)
+    res = D._solve_task(args)
+    t_pk = best(lambda: pickle.loads(pickle.dumps(args)) and pickle.loads(pickle.dumps(res)))
+    print(f"  pickling a task's arguments and result (both ways): {t_pk:.2f} ms "
+          f"({len(pickle.dumps(args)) + len(pickle.dumps(res))} bytes)")
 
 
 def main():
