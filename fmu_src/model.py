@@ -19,7 +19,8 @@ Equation groups (one function each; the paper's equation numbers in the comments
 * :func:`ramp_factor`                                                          (eq. 27)
 * :class:`HullModel`                 at-rest draught, sectional lookup tables prepared once per
   (encounter frequency, wave number) and the vectorised per-stage lookup
-* :class:`Simulator`                 RK4 integration with exact sub-stepping (paper s. 2.5)
+* :class:`Simulator`                 the frequency radiation model's stage (eq. 25) on the
+  one step driver of fmu_src.simulator_base (RK4, exact sub-stepping, paper s. 2.5)
 
 docs/time_domain.md documents the equations as implemented, the sign derivations and choices.
 """
@@ -31,11 +32,12 @@ import math
 import numpy as np
 
 from .database import SectionDatabase, load_database
-from .physical_range import DRY, PITCH_MAX, SUBMERGED, SimulationError, physical_range_of
+from .physical_range import SimulationError, physical_range_of
 from .validity import ValidityMonitor
-from .viscous_damping import VISCOUS_DAMPING, ViscousDamping
-from .simulator_base import OUTPUT_NAMES, SimulatorBase
-from .station_forces import StationForces
+from .viscous_damping import ViscousDamping
+from .simulator_base import OUTPUT_NAMES, SimulatorBase, force_detail
+from .simulator_parameters import MODES, checked_forms, checked_motion_parameters
+from .station_forces import StationForces, strip_station_forces
 from .section_densities import (diffraction, froude_krylov, hydrostatic, hydrostatic_linear,
                                 radiation, radiation_split_inertia, wave_factor)
 # the equation groups and the tables, one module per concern (issue 19), re-exported here: the
@@ -63,7 +65,6 @@ __all__ = [
     "forward_speed_range", "HullModel", "PreparedTables", "LinearSystem", "Simulator",
 ]
 
-MODES = ("linear", "quasi_nonlinear")
 RADIATION_FORMS = ("stabilised", "paper")
 STATE_VERSION = 1
 
@@ -116,6 +117,7 @@ class Simulator(SimulatorBase):
     """
 
     radiation_model = "frequency"
+    _stage4_at_next_start = False       # SimulatorBase.step: the 4th stage at t + h
 
     def __init__(self, db, wave_amplitude=0.03, wave_frequency=5.0, forward_speed=0.0,
                  mode="quasi_nonlinear", ramp_periods=5.0, sinkage=0.0, trim=0.0,
@@ -161,27 +163,17 @@ class Simulator(SimulatorBase):
     # -- parameters ---------------------------------------------------------------------------
     def _set_parameters(self, wave_amplitude, wave_frequency, forward_speed, mode, ramp_periods,
                         sinkage, trim, max_step_fraction, start_from_linear, point_x):
-        amp = checked_amplitude(wave_amplitude)
-        if mode not in MODES:
-            raise ValueError(f"mode = {mode!r} is not one of {MODES}")
-        rp = checked_ramp_periods(ramp_periods)
-        msf = checked_step_fraction(max_step_fraction, "fraction of the encounter period")
-        self.wave_amplitude = amp
-        self.wave_frequency = _check_finite("wave_frequency", wave_frequency, "rad/s")
-        self.forward_speed = _check_finite("forward_speed", forward_speed, "m/s")
-        self.mode = mode
-        self.ramp_periods = rp
-        self.sinkage = _check_finite("sinkage", sinkage, "m")
-        self.trim = _check_finite("trim", trim, "rad")
-        self.max_step_fraction = msf
+        p = checked_motion_parameters(wave_amplitude, wave_frequency, forward_speed, mode,
+                                      ramp_periods, sinkage, trim, max_step_fraction, point_x,
+                                      "fraction of the encounter period")
+        for name, value in p.items():
+            setattr(self, name, value)
         self.start_from_linear = bool(start_from_linear)
-        self.point_x = _check_finite("point_x", point_x, "m")
 
     def _set_viscous(self, viscous_damping, factor):
-        _check_choice("viscous_damping", viscous_damping, VISCOUS_DAMPING)
-        f = checked_factor(factor)
-        self.viscous_damping = viscous_damping
-        self.viscous_damping_factor = f
+        p = checked_forms(viscous_damping=viscous_damping, viscous_damping_factor=factor)
+        self.viscous_damping = p["viscous_damping"]
+        self.viscous_damping_factor = p["viscous_damping_factor"]
 
     def _prepare_viscous(self):
         """Cross-flow drag (fmu_src.viscous_damping): quadratic in quasi-non-linear mode,
@@ -331,14 +323,9 @@ class Simulator(SimulatorBase):
             raise ValueError(f"state dict is missing {exc}") from None
 
     # -- dynamics -------------------------------------------------------------------------------
-    def _ramp(self, t):
-        """R(t) of eq. (27); its duration N Te is fixed with the first encounter period."""
-        if self.start_from_linear or self._ramp_duration <= 0.0:
-            return 1.0
-        return ramp_factor(t, 1.0, self._ramp_duration)
-
-    def _rhs(self, t, theta, y3, y5, v3, v5, detail=False):
-        """Accelerations (heave, pitch) of eq. (25) at time t, wave phase theta."""
+    def _rhs(self, t, theta, y3, y5, v3, v5, X=None, detail=False):
+        """Accelerations (heave, pitch) of eq. (25) at time t, wave phase theta (and None: no
+        extra states; X unused)."""
         if t >= self._ramp_end:
             zr = self.wave_amplitude
         else:
@@ -389,67 +376,26 @@ class Simulator(SimulatorBase):
         acc3 = (m22 * r3 - m12 * r5) / det
         acc5 = (m11 * r5 - m21 * r3) / det
         if not detail:
-            return acc3, acc5
-        return {
-            "heave_acceleration": acc3, "pitch_acceleration": acc5,
-            "heave_force_froude_krylov": fk3, "heave_force_diffraction": fd3,
-            "heave_force_hydrostatic": h3, "heave_force_external": self._ext3,
-            "heave_force_viscous": fv3, "pitch_moment_viscous": fv5,
-            "heave_force_radiation": -((m11 - M) * acc3 + m12 * acc5 + B33 * v3 + B35 * v5) + k3,
-            "pitch_moment_froude_krylov": fk5, "pitch_moment_diffraction": fd5,
-            "pitch_moment_hydrostatic": h5, "pitch_moment_external": self._ext5,
-            "pitch_moment_radiation": -(m21 * acc3 + (m22 - I55) * acc5 + B53 * v3 + B55 * v5)
-            + k5,
-            "clamped_sections": float(round(ncl)), "clamped_sections_static": float(round(ncs)),
-            "ramp": zr / self.wave_amplitude if self.wave_amplitude > 0 else self._ramp(t),
-            # for station_forces (not an output): what the "stabilised" split clips
-            "_clipped_inertia": self._clipped_inertia(m11, m12, m22, A33_0, A35_0, A55_0)
-            if self._stabilised else None,
-        }
+            return acc3, acc5, None
+        d = force_detail(
+            acc3, acc5, (fk3, fk5), (fd3, fd5), (h3, h5), (self._ext3, self._ext5),
+            (-((m11 - M) * acc3 + m12 * acc5 + B33 * v3 + B35 * v5) + k3,
+             -(m21 * acc3 + (m22 - I55) * acc5 + B53 * v3 + B55 * v5) + k5), (fv3, fv5),
+            round(ncl), round(ncs),
+            zr / self.wave_amplitude if self.wave_amplitude > 0 else self._ramp(t))
+        # for station_forces (not an output): what the "stabilised" split clips
+        d["_clipped_inertia"] = (self._clipped_inertia(m11, m12, m22, A33_0, A35_0, A55_0)
+                                 if self._stabilised else None)
+        return d
 
-    def step(self, dt):
-        """Advance by dt [s] with classical RK4, n = ceil(dt / h_max) equal sub-steps."""
-        dt = self._checked_step(dt)
-        hmax = self.max_step_fraction * self.encounter_period
-        n = max(1, int(math.ceil(dt / hmax - 1e-9)))
-        h = dt / n
-        we = self.omega_e
-        rhs = self._rhs
-        t0 = self.time
-        th0 = self._phase
-        y3, y5, v3, v5 = self._y
-        rng = physical_range_of(self)
-        zmax = self.wave_amplitude
-        lo, hi = rng.band(zmax)
-        pm = PITCH_MAX
-        whole = DRY | SUBMERGED
-        for i in range(n):
-            t = t0 + i * h
-            th = th0 + we * (i * h)
-            hh = 0.5 * h
-            a1, b1 = rhs(t, th, y3, y5, v3, v5)
-            p3, p5, q3, q5 = y3 + hh * v3, y5 + hh * v5, v3 + hh * a1, v5 + hh * b1
-            a2, b2 = rhs(t + hh, th + we * hh, p3, p5, q3, q5)
-            r3, r5, s3, s5 = y3 + hh * q3, y5 + hh * q5, v3 + hh * a2, v5 + hh * b2
-            a3, b3 = rhs(t + hh, th + we * hh, r3, r5, s3, s5)
-            u3, u5, w3, w5 = y3 + h * s3, y5 + h * s5, v3 + h * a3, v5 + h * b3
-            a4, b4 = rhs(t + h, th + we * h, u3, u5, w3, w5)
-            h6 = h / 6.0
-            y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3)
-            y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5)
-            v3 += h6 * (a1 + 2.0 * (a2 + a3) + a4)
-            v5 += h6 * (b1 + 2.0 * (b2 + b3) + b4)
-            # fast path: inside the band, velocities finite (inf - inf and NaN are not 0)
-            if lo < y3 < hi and -pm < y5 < pm and v3 - v3 == 0.0 and v5 - v5 == 0.0:
-                whole = 0
-            else:                                      # may raise: no commit
-                whole &= rng.substep(self, y3, y5, v3, v5, t0 + (i + 1) * h, zmax)
-        if whole:
-            rng.whole_step(self, whole, y3, y5, t0 + dt)
-        self.validity.check_step(self, (y3, y5), t0 + dt, th0 + we * dt)  # may raise: no commit
-        self._y = [y3, y5, v3, v5]
-        self.time = t0 + dt
-        self._phase = th0 + we * dt
+    def _step_plan(self):
+        """What :meth:`SimulatorBase.step` needs: h_max = max_step_fraction T_e, the stage
+        :meth:`_rhs` (no extra states), the phase rate omega_e and the phase now."""
+        return (self.max_step_fraction * self.encounter_period, self._rhs, None, None,
+                self.omega_e, self._phase, physical_range_of(self), self.wave_amplitude)
+
+    def _end_step(self, X, phase):
+        self._phase = phase
 
     # -- outputs --------------------------------------------------------------------------------
     def wave_elevation(self, x=0.0, t=None):
@@ -578,17 +524,8 @@ class Simulator(SimulatorBase):
             v = self._visc
             vr = v.relative_velocity(y5, v3, v5, a, b)
             qv = -(v.linear * vr if v.linear is not None else v.c * np.abs(vr) * vr) / hull.weights
-        e = rest["e"]
-        return StationForces(
-            x=x.copy(), weights=hull.weights.copy(),
-            q={"hydrostatic": qh, "froude_krylov": qk, "diffraction": qd, "radiation": qr,
-               "viscous": qv},
-            m={"hydrostatic": mh, "froude_krylov": mk, "diffraction": Gd, "radiation": mr + Gr,
-               "viscous": zero},
-            P={"hydrostatic": zero, "froude_krylov": zero, "diffraction": e * Gd,
-               "radiation": e * Gr, "viscous": zero},
-            G={"hydrostatic": zero, "froude_krylov": zero, "diffraction": Gd, "radiation": Gr,
-               "viscous": zero})
+        return strip_station_forces(x, hull.weights, rest["e"], (qh, mh), (qk, mk), (qd, Gd),
+                                    (qr, Gr, mr), qv)
 
     # -- diagnostics ----------------------------------------------------------------------------
     @property

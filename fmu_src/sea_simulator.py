@@ -41,8 +41,6 @@ except ImportError:  # pragma: no cover
         _interp = np.interp
 
 from .database import SectionDatabase, load_database
-from .excitation import EXCITATION_FORMS
-from .hull_interaction import HULL_INTERACTION
 from .irregular_excitation import excitation_tables, exciting_forces, station_weight_rows
 from .memory_radiation import (fit_database, memory_fit_problem, memory_pole_layout,
                                memory_pole_rates, memory_readout, per_distinct_pole,
@@ -50,22 +48,21 @@ from .memory_radiation import (fit_database, memory_fit_problem, memory_pole_lay
 from .memory_speed import (MEMORY_SPEED_TERMS, MEMORY_SPEED_TERMS_DEFAULT, memory_speed_form,
                            static_pitch_stiffness, static_stiffness_problem,
                            zero_frequency_readout)
-from .model import (MODES, OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError,
-                    _check_choice, _check_finite, lookup, ramp_factor, wave_frequency_range,
+from .model import (OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError,
+                    _check_choice, _check_finite, lookup, wave_frequency_range,
                     forward_speed_range)
-from .ranges import checked_amplitude, checked_factor, checked_ramp_periods, checked_step_fraction
-from .simulator_base import SimulatorBase
-from .station_forces import StationForces
-from .radiation_speed import RADIATION_SPEED_TERMS
+from .ranges import checked_amplitude
+from .simulator_base import SimulatorBase, force_detail
+from .simulator_parameters import checked_forms, checked_motion_parameters
+from .station_forces import StationForces, strip_station_forces
 from .sea_options import (CrossFlowDrag, component_diffraction, has_speed_terms,
                           memory_speed_terms_problem, radiation_coefficients,
                           with_candidate_poles)
 from .sea_state import SEA_STATES, make_sea
 from .step_rule import etd_coefficients, force_frequency, internal_step
-from .physical_range import DRY, PITCH_MAX, SUBMERGED, physical_range_of
+from .physical_range import physical_range_of
 from .validity import (BREAKING_STEEPNESS, SEA_STATE_STEEPNESS, ValidityMonitor,
                        breaking_steepness_problem)
-from .viscous_damping import VISCOUS_DAMPING
 
 __all__ = ["SeaSimulator", "RADIATION_MODELS", "SEA_OUTPUT_NAMES", "radiation_fit",
            "install_fits"]
@@ -167,15 +164,8 @@ class SeaSimulator(SimulatorBase):
         self.db = db
         if sea_state not in SEA_STATES:
             raise ValueError(f"sea_state = {sea_state!r} is not one of {SEA_STATES}")
-        if mode not in MODES:
-            raise ValueError(f"mode = {mode!r} is not one of {MODES}")
-        if froude_krylov_form not in ("complete", "paper"):
-            raise ValueError(f"froude_krylov_form = {froude_krylov_form!r} is not one of "
-                             f"('complete', 'paper')")
-        _check_choice("viscous_damping", viscous_damping, VISCOUS_DAMPING)
-        _check_choice("hull_interaction", hull_interaction, HULL_INTERACTION)
-        _check_choice("excitation_form", excitation_form, EXCITATION_FORMS)
-        _check_choice("radiation_speed_terms", radiation_speed_terms, RADIATION_SPEED_TERMS)
+        forms = checked_forms(froude_krylov_form, viscous_damping, viscous_damping_factor,
+                              hull_interaction, excitation_form, radiation_speed_terms)
         problem = memory_fit_problem(memory_fit)
         if problem:
             raise ValueError(problem)
@@ -184,25 +174,25 @@ class SeaSimulator(SimulatorBase):
         problem = memory_speed_terms_problem(radiation_speed_terms)
         if problem:
             raise ValueError(problem)
-        vdf = checked_factor(viscous_damping_factor)
-        msf = checked_step_fraction(max_step_fraction)
-        rp = checked_ramp_periods(ramp_periods)
-        amp = checked_amplitude(wave_amplitude)
+        motion = checked_motion_parameters(wave_amplitude, wave_frequency, forward_speed, mode,
+                                           ramp_periods, sinkage, trim, max_step_fraction,
+                                           point_x)
         self.params = dict(
-            sea_state=sea_state, wave_amplitude=amp,
-            wave_frequency=_check_finite("wave_frequency", wave_frequency, "rad/s"),
+            sea_state=sea_state, wave_amplitude=motion["wave_amplitude"],
+            wave_frequency=motion["wave_frequency"],
             significant_wave_height=_check_finite("significant_wave_height",
                                                   significant_wave_height, "m"),
             peak_period=_check_finite("peak_period", peak_period, "s"),
             peak_enhancement=_check_finite("peak_enhancement", peak_enhancement),
             wave_seed=int(wave_seed), wave_components=int(wave_components),
             wave_table=str(wave_table),
-            forward_speed=_check_finite("forward_speed", forward_speed, "m/s"), mode=mode,
-            ramp_periods=rp, sinkage=_check_finite("sinkage", sinkage, "m"),
-            trim=_check_finite("trim", trim, "rad"), max_step_fraction=msf,
-            point_x=_check_finite("point_x", point_x, "m"),
+            forward_speed=motion["forward_speed"], mode=mode,
+            ramp_periods=motion["ramp_periods"], sinkage=motion["sinkage"],
+            trim=motion["trim"], max_step_fraction=motion["max_step_fraction"],
+            point_x=motion["point_x"],
             froude_krylov_form=froude_krylov_form, validity=validity,
-            viscous_damping=viscous_damping, viscous_damping_factor=vdf,
+            viscous_damping=viscous_damping,
+            viscous_damping_factor=forms["viscous_damping_factor"],
             hull_interaction=hull_interaction, excitation_form=excitation_form,
             radiation_speed_terms=radiation_speed_terms, memory_fit=memory_fit,
             memory_speed_terms=memory_speed_terms)
@@ -245,7 +235,7 @@ class SeaSimulator(SimulatorBase):
         slope along the draught (linear interpolation between the levels)."""
         f = self.fit
         n_x, n_lev, _ = f.weights.shape
-        if not np.all(f.state_poles[:, -1] == 0):        # SeaSimulator.step reads N there
+        if not np.all(f.state_poles[:, -1] == 0):        # the step reads N there
             raise ValueError(MEMORY_INTEGRATOR_MISSING)
         poles, self._pole_index = memory_pole_layout(f.state_poles)
         self._poles = poles
@@ -559,9 +549,6 @@ class SeaSimulator(SimulatorBase):
     def _theta(self, t):
         return self.we * (t - self._t_ref) + self._theta_ref
 
-    def _ramp(self, t):
-        return ramp_factor(t, 1.0, self._ramp_duration) if self._ramp_duration > 0 else 1.0
-
     def _time_vectors(self, t):
         """cs = R (a cos theta, a sin theta), cq = R (U/omega_e)(-a sin, a cos)."""
         n = self.we.size
@@ -665,19 +652,19 @@ class SeaSimulator(SimulatorBase):
         round-off, tested): :meth:`_stage_fused` (quasi-non-linear) or :meth:`_stage_linear`
         and Y' = p Y + N."""
         stage = self._stage_linear if self.mode == "linear" else self._stage_fused
-        a3, a5, N = stage(t, y3, y5, v3, v5, Y)
+        a3, a5, N = stage(t, None, y3, y5, v3, v5, Y)
         Yd = self._poles * Y
         Yd += N
         return a3, a5, Yd
 
-    def _rhs_forcing(self, t, y3, y5, v3, v5, Y):
+    def _rhs_forcing(self, t, theta, y3, y5, v3, v5, Y):
         """(a3, a5, N) of the reference stage :meth:`_rhs`: N (2, 1) the forcing of the
         per-pole states, read as Y' of the integrator's pole (0)."""
         a3, a5, Yd = self._rhs(t, y3, y5, v3, v5, Y)
         i = self._i0
         return a3, a5, Yd[:, i:i + 1].real
 
-    def _stage_fused(self, t, y3, y5, v3, v5, Y):  # eqs. of _rhs, quasi-non-linear, fused
+    def _stage_fused(self, t, theta, y3, y5, v3, v5, Y):  # eqs. of _rhs, quasi-non-linear, fused
         """(a3, a5, N): the accelerations as :meth:`_rhs` and the forcing N (2, 1) real of the
         per-pole memory states, Y' = p Y + N, N = (xi3' + s U xi5, xi5') (quasi-non-linear
         mode; the same equations to round-off, tested): the weights folded into the tables
@@ -735,7 +722,7 @@ class SeaSimulator(SimulatorBase):
         N = np.array(((vu if self._speed_form.input_speed == 1.0 else v3,), (v5,)))
         return (m22 * r3 + A1 * r5) / det, (m11 * r5 + A1 * r3) / det, N
 
-    def _stage_linear(self, t, y3, y5, v3, v5, Y):  # eqs. of _rhs, linear mode, summed at rest
+    def _stage_linear(self, t, theta, y3, y5, v3, v5, Y):  # eqs. of _rhs, linear mode, summed at rest
         """(a3, a5, N) as :meth:`_stage_fused` in linear mode (no viscous drag): every
         coefficient at the at-rest draught, the station sums of the wave rows, a_inf and the
         memory read-out made once per speed (:meth:`_fast_tables`), the restoring force C xi;
@@ -817,88 +804,34 @@ class SeaSimulator(SimulatorBase):
         a5 = (m11 * r5 - m12 * r3) / det
         if not detail:
             return a3, a5, Yd
-        return {
-            "heave_acceleration": a3, "pitch_acceleration": a5,
-            "heave_force_froude_krylov": f3k, "heave_force_diffraction": f3d,
-            "heave_force_hydrostatic": h3, "heave_force_external": self._ext3,
-            "heave_force_radiation": rad3 - A0 * a3 + A1 * a5,
-            "pitch_moment_froude_krylov": f5k, "pitch_moment_diffraction": f5d,
-            "pitch_moment_hydrostatic": h5, "pitch_moment_external": self._ext5,
-            "pitch_moment_radiation": rad5 + A1 * a3 - A2 * a5,
-            "heave_force_viscous": fv3, "pitch_moment_viscous": fv5,
-            "clamped_sections": float(ncl), "clamped_sections_static": float(ncs),
-            "ramp": self._ramp(t),
-        }
+        return force_detail(a3, a5, (f3k, f5k), (f3d, f5d), (h3, h5), (self._ext3, self._ext5),
+                            (rad3 - A0 * a3 + A1 * a5, rad5 + A1 * a3 - A2 * a5), (fv3, fv5),
+                            ncl, ncs, self._ramp(t))
 
-    def step(self, dt):
-        """Advance by dt [s]: n = ceil(dt/h_max) equal sub-steps of classical RK4 on (xi, xi')
-        and the exponential RK4 of Cox & Matthews on the memory states per distinct pole (the
-        same stages)."""
-        dt = self._checked_step(dt)
-        n = max(1, int(math.ceil(dt / self._hmax - 1e-9)))
-        h = dt / n
+    def _step_plan(self):
+        """What :meth:`SimulatorBase.step` needs: h_max (fmu_src/step_rule.py), the stage (the
+        fused one of the mode, :meth:`_fast_stage`, or the reference :meth:`_rhs`), the
+        per-pole memory states and their exponential RK4 coefficients (classical RK4 on them
+        with ``exponential_memory`` False: the stage then gives N = X'), no regular-wave
+        phase."""
         fast = self._fast_stage()
-        rhs = self._rhs if fast is None else self._rhs_fast
-        t0 = self.time
-        y3, y5, v3, v5 = self._y
-        X = self._Y                     # the per-pole memory states (2, n_u)
-        rng = physical_range_of(self, memory=True)
-        zmax = self._zeta_max
-        lo, hi = rng.band(zmax)
-        pm = PITCH_MAX
-        whole = DRY | SUBMERGED
-        t_next = t0
-        E2, E, Q, F1, F2, F3 = self._etd_coefficients(h)
         if self.exponential_memory:     # N (2, 1) real: the forcing of Y' = p Y + N
             stage = self._rhs_forcing if fast is None else fast
         else:                           # classical RK4 on the memory states too: N = x'
-            stage = rhs
-        mul = np.multiply
-        for i in range(n):
-            t = t_next
-            # the end of the sub-step computed as the next one's start (the kept time terms)
-            t_next = t0 + dt if i == n - 1 else t0 + (i + 1) * h
-            hh = 0.5 * h
-            # rigid body: classical RK4; memory states Y' = p Y + N: exponential RK4 (Cox &
-            # Matthews 2002; step_rule.etd_coefficients) with N = (xi3' + s U xi5, xi5') of the
-            # stage (the reference stage reads it as Y' of pole 0; classical: N = Y')
-            a1, b1, N1 = stage(t, y3, y5, v3, v5, X)
-            EX = E2 * X                        # shared by X2 and X3
-            X2 = mul(Q, N1)
-            X2 += EX                           # X2 = E2 X + Q N1
-            p3, p5, q3, q5 = y3 + hh * v3, y5 + hh * v5, v3 + hh * a1, v5 + hh * b1
-            a2, b2, N2 = stage(t + hh, p3, p5, q3, q5, X2)
-            X3 = mul(Q, N2)
-            X3 += EX                           # X3 = E2 X + Q N2
-            r3, r5, s3, s5 = y3 + hh * q3, y5 + hh * q5, v3 + hh * a2, v5 + hh * b2
-            a3, b3, N3 = stage(t + hh, r3, r5, s3, s5, X3)
-            X2 *= E2                           # X4 = E2 X2 + Q (2 N3 - N1)
-            X2 += mul(Q, 2.0 * N3 - N1)
-            u3, u5, w3, w5 = y3 + h * s3, y5 + h * s5, v3 + h * a3, v5 + h * b3
-            a4, b4, N4 = stage(t_next, u3, u5, w3, w5, X2)
-            h6 = h / 6.0
-            y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3)
-            y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5)
-            v3 += h6 * (a1 + 2.0 * (a2 + a3) + a4)
-            v5 += h6 * (b1 + 2.0 * (b2 + b3) + b4)
-            Z = mul(F2, N2 + N3)               # E X + f1 N1 + f2 (N2 + N3) + f3 N4
-            Z += mul(F1, N1)
-            Z += mul(F3, N4)
-            Z += E * X
-            X = Z
-            # fast path: inside the band, velocities finite (inf - inf and NaN are not 0)
-            if lo < y3 < hi and -pm < y5 < pm and v3 - v3 == 0.0 and v5 - v5 == 0.0:
-                whole = 0
-            else:                                      # may raise: no commit
-                whole &= rng.substep(self, y3, y5, v3, v5, t_next, zmax)
-        if not np.isfinite(X).all():
-            rng.fail(self, t0 + dt, "the memory states are not finite (they overflowed)")
-        if whole:
-            rng.whole_step(self, whole, y3, y5, t0 + dt)
-        self.validity.check_step(self, (y3, y5), t0 + dt, None)   # may raise: no commit
-        self._y = [y3, y5, v3, v5]
+            stage = self._rhs_classical if fast is None else self._rhs_fast_classical
+        return (self._hmax, stage, self._Y, self._etd_coefficients, None, None,
+                physical_range_of(self, memory=True), self._zeta_max)
+
+    def _end_step(self, X, phase):
         self._Y = X
-        self.time = t0 + dt
+
+    def _rhs_classical(self, t, theta, y3, y5, v3, v5, Y):
+        """The reference stage :meth:`_rhs` in the step's stage signature."""
+        return self._rhs(t, y3, y5, v3, v5, Y)
+
+    def _rhs_fast_classical(self, t, theta, y3, y5, v3, v5, Y):
+        """The fused stage :meth:`_rhs_fast` in the step's stage signature."""
+        return self._rhs_fast(t, y3, y5, v3, v5, Y)
 
     def _etd_coefficients(self, h):
         """The exponential RK4 coefficients of the memory states for the sub-step h (kept for
@@ -1044,16 +977,9 @@ class SeaSimulator(SimulatorBase):
         if self._drag is not None:
             vr = Vs - self._drag.W.dot(cs)
             qv = -(self._drag.c / self._wb[0]) * np.abs(vr) * vr
-        return StationForces(
-            x=x.copy(), weights=self._wb[0].copy(),
-            q={"hydrostatic": qh, "froude_krylov": fk, "diffraction": dif,
-               "radiation": -ainf * (a3 - x * a5 + U * v5) - r, "viscous": qv},
-            m={"hydrostatic": mh, "froude_krylov": fkm, "diffraction": difq,
-               "radiation": U * Pc, "viscous": zero},
-            P={"hydrostatic": zero, "froude_krylov": zero, "diffraction": e * difq,
-               "radiation": U * e * Pc, "viscous": zero},
-            G={"hydrostatic": zero, "froude_krylov": zero, "diffraction": difq,
-               "radiation": U * Pc, "viscous": zero})
+        UPc = U * Pc
+        return strip_station_forces(x, self._wb[0], e, (qh, mh), (fk, fkm), (dif, difq),
+                                    (-ainf * (a3 - x * a5 + U * v5) - r, UPc, None), qv)
 
     # -- diagnostics ----------------------------------------------------------------------------
     def state_matrix(self, columns=None):

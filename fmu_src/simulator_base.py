@@ -1,27 +1,35 @@
-"""What the two radiation models' simulators share, written once (issue 19): the rigid-body
-state, the external force, the state's JSON bytes, the masses and the named outputs.
+"""What the two radiation models' simulators share, written once (issue 19): the time-step
+driver (RK4 on the rigid body, the exponential RK4 of a radiation model's own states, the
+physical-range and validity checks), the ramp, the rigid-body state, the external force, the
+state's JSON bytes, the masses, the force parts and the named outputs.
 
 :class:`fmu_src.model.Simulator` (radiation_model = "frequency": the paper's coefficients at
 the encounter frequency, one regular wave) and :class:`fmu_src.sea_simulator.SeaSimulator`
 (radiation_model = "memory": Cummins, a sea of one or more components) derive from
-:class:`SimulatorBase`; each supplies the force evaluation of its radiation model
-(``_detail()``: the accelerations and the force parts of eq. 25 at the current state), the
-incident elevation at a few points (``_elevations(xs)``), the frequency outputs
-(``_output_frequencies()``) and the per-station densities (``station_forces(detail)``,
-fmu_src.station_forces) from which the loads at ``load_x`` and the wet-deck clearances are
-computed here, once per output (fmu_src.time_domain_loads; never in the RK4 stages).  :func:`fmu_src.simulator.make_simulator` builds either from one
-set of parameters (the FMU slaves).
+:class:`SimulatorBase`; each supplies what :meth:`SimulatorBase.step` integrates
+(``_step_plan()``: its stage function, extra states and internal step; ``_end_step()``), the
+force evaluation of its radiation model (``_detail()``: the accelerations and the force parts
+of eq. 25 at the current state, :func:`force_detail`), the incident elevation at a few points
+(``_elevations(xs)``), the frequency outputs (``_output_frequencies()``) and the per-station
+densities (``station_forces(detail)``, fmu_src.station_forces) from which the loads at
+``load_x`` and the wet-deck clearances are computed here, once per output
+(fmu_src.time_domain_loads; never in the RK4 stages).  :func:`fmu_src.simulator.make_simulator`
+builds either from one set of parameters (the FMU slaves); the parameters both take are
+checked in fmu_src.simulator_parameters.
 """
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 
+from .kinematics import ramp_factor
+from .physical_range import DRY, PITCH_MAX, SUBMERGED
 from .ranges import _check_finite
 from .time_domain_loads import LOAD_OUTPUTS, TimeDomainLoads, checked_load_x
 
-__all__ = ["OUTPUT_NAMES", "SimulatorBase"]
+__all__ = ["OUTPUT_NAMES", "SimulatorBase", "force_detail"]
 
 OUTPUT_NAMES = (
     "time", "heave", "pitch", "heave_velocity", "pitch_velocity", "heave_acceleration",
@@ -38,6 +46,23 @@ OUTPUT_NAMES = (
 ) + LOAD_OUTPUTS                        # issue 20: loads at load_x, wet-deck clearances
 
 
+def force_detail(a3, a5, froude_krylov, diffraction, hydrostatic, external, radiation, viscous,
+                 clamped, clamped_static, ramp):
+    """The accelerations and the force parts of eq. (25) as named outputs (each part a (heave
+    force, pitch moment) pair; ``clamped``: the sections outside the draught tables at the
+    stage's and at the calm-water draughts; ``ramp`` R(t) of eq. 27)."""
+    d = {"heave_acceleration": a3, "pitch_acceleration": a5}
+    for part, (f3, f5) in (("froude_krylov", froude_krylov), ("diffraction", diffraction),
+                           ("hydrostatic", hydrostatic), ("external", external),
+                           ("radiation", radiation), ("viscous", viscous)):
+        d["heave_force_" + part] = f3
+        d["pitch_moment_" + part] = f5
+    d["clamped_sections"] = float(clamped)
+    d["clamped_sections_static"] = float(clamped_static)
+    d["ramp"] = ramp
+    return d
+
+
 class SimulatorBase:
     """The parts of a heave-pitch simulator that do not depend on the radiation model."""
 
@@ -45,6 +70,104 @@ class SimulatorBase:
     radiation_model = None
     #: share of the sea's energy the exciting forces leave out (a regular wave: none)
     dropped_energy_fraction = 0.0
+    #: start from the frequency-domain solution without a ramp (the frequency model only)
+    start_from_linear = False
+    #: the time of a sub-step's 4th stage: True the next sub-step's start t0 + (i + 1) h (t0 +
+    #: dt for the last: the memory model's kept time terms are shared with the next stage 1);
+    #: False t + h (the frequency model, as recorded in its regression matrix; the two differ
+    #: in round-off only)
+    _stage4_at_next_start = True
+
+    # -- ramp -----------------------------------------------------------------------------------
+    def _ramp(self, t):
+        """R(t) of eq. (27); its duration N T (encounter periods of the regular wave or of the
+        spectral peak) is fixed at the first preparation; 1 without a ramp."""
+        if self.start_from_linear or self._ramp_duration <= 0.0:
+            return 1.0
+        return ramp_factor(t, 1.0, self._ramp_duration)
+
+    # -- time step (paper s. 2.5) ---------------------------------------------------------------
+    def step(self, dt):
+        """Advance by dt [s]: n = ceil(dt / h_max) equal sub-steps of classical RK4 on (xi, xi')
+        and, for a radiation model with its own states (memory), the exponential RK4 of Cox &
+        Matthews on them (fmu_src.step_rule.etd_coefficients; the same four stages).
+
+        The radiation model supplies (:meth:`_step_plan`) h_max, the stage function
+        ``stage(t, theta, y3, y5, v3, v5, X) -> (a3, a5, N)`` (theta the regular wave's phase
+        of the frequency model; N the forcing of the extra states X' = p X + N, None without
+        them), the extra states X (or None) with their integrator coefficients, the phase rate
+        and start phase, the physical-range checker and the bound of |zeta|; it keeps the result
+        through :meth:`_end_step`.  Nothing is committed if a check raises."""
+        dt = self._checked_step(dt)
+        hmax, stage, X, coeffs, we, th0, rng, zmax = self._step_plan()
+        phased = th0 is not None            # the regular wave's phase (frequency model)
+        if not phased:
+            we = th0 = 0.0
+        n = max(1, int(math.ceil(dt / hmax - 1e-9)))
+        h = dt / n
+        t0 = self.time
+        y3, y5, v3, v5 = self._y
+        lo, hi = rng.band(zmax)
+        pm = PITCH_MAX
+        whole = DRY | SUBMERGED
+        t_next = t0
+        extra = X is not None
+        exact_end = self._stage4_at_next_start
+        if extra:
+            E2, E, Q, F1, F2, F3 = coeffs(h)
+        X2 = X3 = None
+        mul = np.multiply
+        hh = 0.5 * h
+        h6 = h / 6.0
+        for i in range(n):
+            t = t_next
+            # the end of the sub-step computed as the next one's start (the kept time terms)
+            t_next = t0 + dt if i == n - 1 else t0 + (i + 1) * h
+            th = th0 + we * (i * h)
+            # rigid body: classical RK4; extra states X' = p X + N: exponential RK4 (Cox &
+            # Matthews 2002) with N of the stage
+            a1, b1, N1 = stage(t, th, y3, y5, v3, v5, X)
+            if extra:
+                EX = E2 * X                    # shared by X2 and X3
+                X2 = mul(Q, N1)
+                X2 += EX                       # X2 = E2 X + Q N1
+            p3, p5, q3, q5 = y3 + hh * v3, y5 + hh * v5, v3 + hh * a1, v5 + hh * b1
+            a2, b2, N2 = stage(t + hh, th + we * hh, p3, p5, q3, q5, X2)
+            if extra:
+                X3 = mul(Q, N2)
+                X3 += EX                       # X3 = E2 X + Q N2
+            r3, r5, s3, s5 = y3 + hh * q3, y5 + hh * q5, v3 + hh * a2, v5 + hh * b2
+            a3, b3, N3 = stage(t + hh, th + we * hh, r3, r5, s3, s5, X3)
+            if extra:
+                X2 *= E2                       # X4 = E2 X2 + Q (2 N3 - N1)
+                X2 += mul(Q, 2.0 * N3 - N1)
+            u3, u5, w3, w5 = y3 + h * s3, y5 + h * s5, v3 + h * a3, v5 + h * b3
+            a4, b4, N4 = stage(t_next if exact_end else t + h, th + we * h, u3, u5, w3, w5,
+                               X2)
+            y3 += h6 * (v3 + 2.0 * (q3 + s3) + w3)
+            y5 += h6 * (v5 + 2.0 * (q5 + s5) + w5)
+            v3 += h6 * (a1 + 2.0 * (a2 + a3) + a4)
+            v5 += h6 * (b1 + 2.0 * (b2 + b3) + b4)
+            if extra:
+                Z = mul(F2, N2 + N3)           # E X + f1 N1 + f2 (N2 + N3) + f3 N4
+                Z += mul(F1, N1)
+                Z += mul(F3, N4)
+                Z += E * X
+                X = Z
+            # fast path: inside the band, velocities finite (inf - inf and NaN are not 0)
+            if lo < y3 < hi and -pm < y5 < pm and v3 - v3 == 0.0 and v5 - v5 == 0.0:
+                whole = 0
+            else:                                      # may raise: no commit
+                whole &= rng.substep(self, y3, y5, v3, v5, t_next, zmax)
+        if extra and not np.isfinite(X).all():
+            rng.fail(self, t0 + dt, "the memory states are not finite (they overflowed)")
+        if whole:
+            rng.whole_step(self, whole, y3, y5, t0 + dt)
+        th_end = th0 + we * dt
+        self.validity.check_step(self, (y3, y5), t0 + dt, th_end if phased else None)  # may raise
+        self._y = [y3, y5, v3, v5]
+        self.time = t0 + dt
+        self._end_step(X, th_end)
 
     # -- external force -------------------------------------------------------------------------
     def set_external_force(self, heave_force=0.0, pitch_moment=0.0):

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PARTS", "StationForces"]
+__all__ = ["PARTS", "StationForces", "strip_station_forces"]
 
 #: the force parts, named as the outputs heave_force_<part> / pitch_moment_<part>
 PARTS = ("hydrostatic", "froude_krylov", "diffraction", "radiation", "viscous")
@@ -68,3 +68,26 @@ class StationForces:
         mu = np.add.reduce([m[p] for p in PARTS])
         mu -= Gs
         return f, Gs, mu
+
+
+def strip_station_forces(x, weights, e, hydrostatic, froude_krylov, diffraction, radiation,
+                         viscous):
+    """The StationForces of the strip model from its parts, the one assembly of both radiation
+    models: ``hydrostatic`` (q, m), ``froude_krylov`` (q, m), ``diffraction`` (q, G) and
+    ``radiation`` (q, G, m_extra) with the forward-speed density G of each (P = e G, m = G +
+    m_extra), ``viscous`` q; e the end vector (-1 stern, +1 bow)."""
+    zero = np.zeros(x.size)
+    qh, mh = hydrostatic
+    qk, mk = froude_krylov
+    qd, Gd = diffraction
+    qr, Gr, mr = radiation
+    return StationForces(
+        x=x.copy(), weights=weights.copy(),
+        q={"hydrostatic": qh, "froude_krylov": qk, "diffraction": qd, "radiation": qr,
+           "viscous": viscous},
+        m={"hydrostatic": mh, "froude_krylov": mk, "diffraction": Gd,
+           "radiation": Gr if mr is None else mr + Gr, "viscous": zero},
+        P={"hydrostatic": zero, "froude_krylov": zero, "diffraction": e * Gd,
+           "radiation": e * Gr, "viscous": zero},
+        G={"hydrostatic": zero, "froude_krylov": zero, "diffraction": Gd, "radiation": Gr,
+           "viscous": zero})
