@@ -229,28 +229,25 @@ class Simulator(SimulatorBase):
         self._y = [(H[0] * e).real, (H[1] * e).real, (-1j * w * H[0] * e).real,
                    (-1j * w * H[1] * e).real]
 
-    def set_forward_speed(self, forward_speed):
-        """Change the speed (tables re-prepared; the wave phase stays continuous)."""
-        U = _check_finite("forward_speed", forward_speed, "m/s")
+    # -- speed and wave changes (SimulatorBase.set_forward_speed, set_wave) -------------------
+    def _check_new_speed(self, U):
         self._hull.check_frequency_and_speed(self.wave_frequency, U)
-        if U != self.forward_speed:
-            self.forward_speed = U
-            self._prepare()
 
-    def set_wave(self, amplitude=None, frequency=None):
-        """Change the wave amplitude and/or frequency (phase continuous)."""
-        if amplitude is not None:
-            amp = checked_amplitude(amplitude)
-            if amp != self.wave_amplitude:
-                self.wave_amplitude = amp
-                if self._visc is not None and self._linear:
-                    self._prepare_viscous()     # Lorentz linearisation depends on zeta0
-        if frequency is not None:
-            w0 = _check_finite("wave_frequency", frequency, "rad/s")
-            self._hull.check_frequency_and_speed(w0, self.forward_speed)
-            if w0 != self.wave_frequency:
-                self.wave_frequency = w0
-                self._prepare()
+    def _prepare_speed(self):
+        self._prepare()
+
+    def _regular_wave_frequency(self):
+        return self.wave_frequency
+
+    def _set_wave_amplitude(self, amp):
+        if amp != self.wave_amplitude:
+            self.wave_amplitude = amp
+            if self._visc is not None and self._linear:
+                self._prepare_viscous()     # Lorentz linearisation depends on zeta0
+
+    def _set_wave_frequency(self, w0):
+        self.wave_frequency = w0
+        self._prepare()
 
     # -- state ----------------------------------------------------------------------------------
     def get_state(self):

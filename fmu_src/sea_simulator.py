@@ -51,7 +51,6 @@ from .memory_speed import (MEMORY_SPEED_TERMS, MEMORY_SPEED_TERMS_DEFAULT, memor
 from .model import (OUTPUT_NAMES, Y_NAMES, HullModel, SimulationError,
                     _check_choice, _check_finite, lookup, wave_frequency_range,
                     forward_speed_range)
-from .ranges import checked_amplitude
 from .simulator_base import SimulatorBase, force_detail
 from .simulator_parameters import checked_forms, checked_motion_parameters
 from .station_forces import StationForces, strip_station_forces
@@ -504,46 +503,35 @@ class SeaSimulator(SimulatorBase):
         return float(np.abs(zeta).max()), (lambda: zeta), self._steep
 
     # -- parameters -----------------------------------------------------------------------------
-    def set_forward_speed(self, forward_speed):
-        """Change U (tables re-prepared; the wave phases stay continuous)."""
-        U = _check_finite("forward_speed", forward_speed, "m/s")
-        if U == self.forward_speed:
-            return
+    # -- speed and wave changes (SimulatorBase.set_forward_speed, set_wave) -------------------
+    def _check_new_speed(self, U):
         _, uhi = forward_speed_range(self.db)
         if not 0.0 <= U <= uhi * (1 + 1e-9):
             raise ValueError(f"forward_speed = {U:.6g} m/s is outside the allowed range "
                              f"[0, {uhi:.6g}] m/s")
+
+    def _hold_phases(self):
         self._set_phase_reference(self.time, self._theta(self.time))
-        old = self.forward_speed
-        self.forward_speed = U
-        try:
-            self._prepare_speed()
-        except ValueError:
-            self.forward_speed = old
-            self._prepare_speed()
-            raise
+
+    def _speed_changed(self, U):
         self.params["forward_speed"] = U
 
-    def set_wave(self, amplitude=None, frequency=None):
-        """Regular sea: change the amplitude and/or frequency (phase continuous)."""
-        if self.params["sea_state"] != "regular":
-            return
-        if amplitude is not None:
-            amp = checked_amplitude(amplitude)
-            self.params["wave_amplitude"] = amp
-            self.sea.amplitude[:] = amp
-            self._amp2[:] = amp
-            self._set_speed_term_vector()
-            self._steepness_check()
-            self._invalidate_caches()
-        if frequency is not None and frequency != self.params["wave_frequency"]:
-            w0 = _check_finite("wave_frequency", frequency, "rad/s")
-            self._hull.check_frequency_and_speed(w0, self.forward_speed)
-            self._set_phase_reference(self.time, self._theta(self.time))
-            self.params["wave_frequency"] = w0
-            self.sea.frequency[:] = w0
-            object.__setattr__(self.sea, "peak_frequency", w0)
-            self._prepare_speed()
+    def _regular_wave_frequency(self):
+        return self.params["wave_frequency"] if self.params["sea_state"] == "regular" else None
+
+    def _set_wave_amplitude(self, amp):
+        self.params["wave_amplitude"] = amp
+        self.sea.amplitude[:] = amp
+        self._amp2[:] = amp
+        self._set_speed_term_vector()
+        self._steepness_check()
+        self._invalidate_caches()
+
+    def _set_wave_frequency(self, w0):
+        self.params["wave_frequency"] = w0
+        self.sea.frequency[:] = w0
+        object.__setattr__(self.sea, "peak_frequency", w0)
+        self._prepare_speed()
 
     # -- dynamics -------------------------------------------------------------------------------
     def _theta(self, t):

@@ -26,7 +26,7 @@ import numpy as np
 
 from .kinematics import ramp_factor
 from .physical_range import DRY, PITCH_MAX, SUBMERGED
-from .ranges import _check_finite
+from .ranges import _check_finite, checked_amplitude
 from .time_domain_loads import LOAD_OUTPUTS, TimeDomainLoads, checked_load_x
 
 __all__ = ["OUTPUT_NAMES", "SimulatorBase", "force_detail"]
@@ -175,6 +175,49 @@ class SimulatorBase:
         the following steps."""
         self._ext3 = _check_finite("heave_force", heave_force, "N")
         self._ext5 = _check_finite("pitch_moment", pitch_moment, "N m")
+
+    # -- speed and wave changes ---------------------------------------------------------------
+    def set_forward_speed(self, forward_speed):
+        """Change the forward speed U [m/s]: the tables re-prepared, the wave phases continuous;
+        a refused speed raises ValueError naming the range and leaves the simulator as it was.
+        The radiation model checks the speed (``_check_new_speed``), holds its phases
+        (``_hold_phases``) and prepares its tables (``_prepare_speed``)."""
+        U = _check_finite("forward_speed", forward_speed, "m/s")
+        if U == self.forward_speed:
+            return
+        self._check_new_speed(U)
+        self._hold_phases()
+        old = self.forward_speed
+        self.forward_speed = U
+        try:
+            self._prepare_speed()
+        except ValueError:
+            self.forward_speed = old
+            self._prepare_speed()
+            raise
+        self._speed_changed(U)
+
+    def set_wave(self, amplitude=None, frequency=None):
+        """Change the regular wave's amplitude [m] and/or frequency [rad/s] (phase continuous);
+        nothing for an irregular sea (``_regular_wave_frequency()`` None)."""
+        w_now = self._regular_wave_frequency()
+        if w_now is None:
+            return
+        if amplitude is not None:
+            self._set_wave_amplitude(checked_amplitude(amplitude))
+        if frequency is not None:
+            w0 = _check_finite("wave_frequency", frequency, "rad/s")
+            if w0 != w_now:
+                self._hull.check_frequency_and_speed(w0, self.forward_speed)
+                self._hold_phases()
+                self._set_wave_frequency(w0)
+
+    def _hold_phases(self):
+        """Keep the wave phases continuous through a change of speed or frequency (the
+        frequency model's phase is a state: nothing to do)."""
+
+    def _speed_changed(self, U):
+        """After a speed change (the memory model records it in its parameters)."""
 
     # -- state ----------------------------------------------------------------------------------
     @property
