@@ -391,9 +391,6 @@ class Simulator(SimulatorBase):
         return (self.max_step_fraction * self.encounter_period, self._rhs, None, None,
                 self.omega_e, self._phase, physical_range_of(self), self.wave_amplitude)
 
-    def _end_step(self, X, phase):
-        self._phase = phase
-
     # -- outputs --------------------------------------------------------------------------------
     def wave_elevation(self, x=0.0, t=None):
         """Incident wave elevation (ramped) at x [m] at the current time (eq. 2)."""

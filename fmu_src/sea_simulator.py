@@ -810,9 +810,6 @@ class SeaSimulator(SimulatorBase):
         return (self._hmax, stage, self._Y, self._etd_coefficients, None, None,
                 physical_range_of(self, memory=True), self._zeta_max)
 
-    def _end_step(self, X, phase):
-        self._Y = X
-
     def _rhs_classical(self, t, theta, y3, y5, v3, v5, Y):
         """The reference stage :meth:`_rhs` in the step's stage signature."""
         return self._rhs(t, y3, y5, v3, v5, Y)

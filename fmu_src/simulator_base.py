@@ -7,7 +7,7 @@ state's JSON bytes, the masses, the force parts and the named outputs.
 the encounter frequency, one regular wave) and :class:`fmu_src.sea_simulator.SeaSimulator`
 (radiation_model = "memory": Cummins, a sea of one or more components) derive from
 :class:`SimulatorBase`; each supplies what :meth:`SimulatorBase.step` integrates
-(``_step_plan()``: its stage function, extra states and internal step; ``_end_step()``), the
+(``_step_plan()``: its stage function, extra states and internal step), the
 force evaluation of its radiation model (``_detail()``: the accelerations and the force parts
 of eq. 25 at the current state, :func:`force_detail`), the incident elevation at a few points
 (``_elevations(xs)``), the frequency outputs (``_output_frequencies()``) and the per-station
@@ -96,8 +96,10 @@ class SimulatorBase:
         ``stage(t, theta, y3, y5, v3, v5, X) -> (a3, a5, N)`` (theta the regular wave's phase
         of the frequency model; N the forcing of the extra states X' = p X + N, None without
         them), the extra states X (or None) with their integrator coefficients, the phase rate
-        and start phase, the physical-range checker and the bound of |zeta|; it keeps the result
-        through :meth:`_end_step`.  Nothing is committed if a check raises."""
+        and start phase (None: no regular-wave phase), the physical-range checker and the bound
+        of |zeta|.  The state layout: ``_y`` the rigid body (xi3, xi5, xi3', xi5'), ``_Y`` the
+        extra states, ``_phase`` the regular wave's phase.  Nothing is committed if a check
+        raises."""
         dt = self._checked_step(dt)
         hmax, stage, X, coeffs, we, th0, rng, zmax = self._step_plan()
         phased = th0 is not None            # the regular wave's phase (frequency model)
@@ -167,7 +169,10 @@ class SimulatorBase:
         self.validity.check_step(self, (y3, y5), t0 + dt, th_end if phased else None)  # may raise
         self._y = [y3, y5, v3, v5]
         self.time = t0 + dt
-        self._end_step(X, th_end)
+        if extra:
+            self._Y = X
+        if phased:
+            self._phase = th_end
 
     # -- external force -------------------------------------------------------------------------
     def set_external_force(self, heave_force=0.0, pitch_moment=0.0):
