@@ -306,16 +306,8 @@ class Simulator(SimulatorBase):
                               s.get("viscous_damping_factor", 1.0))
             self._ramp_duration = _check_finite("ramp_duration", s["ramp_duration"], "s")
             self._prepare()
-            y = [_check_finite("state", v) for v in s["state"]]
-            if len(y) != 4:
-                raise ValueError("state must have 4 entries")
-            self._y = y
-            self.time = _check_finite("time", s["time"], "s")
+            self._restore_motion(s)
             self._phase = _check_finite("phase", s["phase"], "rad")
-            self._ext3, self._ext5 = (_check_finite("external_force", v) for v in
-                                      s["external_force"])
-            self.clamp_events = int(s["clamp_events"])
-            self.validity.set_state(s.get("validity"))
         except KeyError as exc:
             raise ValueError(f"state dict is missing {exc}") from None
 

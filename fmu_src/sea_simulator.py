@@ -875,18 +875,14 @@ class SeaSimulator(SimulatorBase):
         try:
             if s["params"] != self.params:
                 self.__init__(self.db, **s["params"], on_validity_warning=self.validity.on_warning)
-            self.time = _check_finite("time", s["time"], "s")
             th = np.array(s["theta_ref"], dtype=float)
             X = np.array(s["memory_re"], float) + 1j * np.array(s["memory_im"], float)
             if th.shape != self._theta_ref.shape or X.size != self._Y.size:
                 raise ValueError("state does not match the sea/memory dimensions")
             self._set_phase_reference(_check_finite("t_ref", s["t_ref"], "s"), th)
             self._Y = X.reshape(self._Y.shape)
-            self._y = [_check_finite("state", v) for v in s["state"]]
-            self._ext3, self._ext5 = (float(v) for v in s["external_force"])
             self._ramp_duration = float(s["ramp_duration"])
-            self.clamp_events = int(s["clamp_events"])
-            self.validity.set_state(s.get("validity"))
+            self._restore_motion(s)
             self._invalidate_caches()
         except KeyError as exc:
             raise ValueError(f"state dict is missing {exc}") from None

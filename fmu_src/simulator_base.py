@@ -238,6 +238,20 @@ class SimulatorBase:
                              "pitch_velocity]")
         self._y = [float(q) for q in v]
 
+    def _restore_motion(self, s):
+        """The part of a stored state (:meth:`get_state`'s dict) every simulator has: time,
+        (xi3, xi5, xi3', xi5'), external force, clamp count, validity episodes (a missing key
+        raises KeyError, which set_state names)."""
+        y = [_check_finite("state", v) for v in s["state"]]
+        if len(y) != 4:
+            raise ValueError("state must have 4 entries")
+        self._y = y
+        self.time = _check_finite("time", s["time"], "s")
+        self._ext3, self._ext5 = (_check_finite("external_force", v) for v in
+                                  s["external_force"])
+        self.clamp_events = int(s["clamp_events"])
+        self.validity.set_state(s.get("validity"))
+
     def serialize_state(self) -> bytes:
         """JSON bytes of :meth:`get_state` (no pickle)."""
         return json.dumps(self.get_state()).encode("utf-8")
