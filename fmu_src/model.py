@@ -149,12 +149,8 @@ class Simulator(SimulatorBase):
         self._set_load_x(load_x, loads)
         self._ramp_duration = None
         self._prepare()
-        self.time = 0.0
+        self._start_at_rest()
         self._phase = 0.0
-        self._y = [0.0, 0.0, 0.0, 0.0]
-        self._ext3 = 0.0
-        self._ext5 = 0.0
-        self.clamp_events = 0
         # validity checks once per step (fmu_src/validity.py): warn / error / ignore
         self.validity = ValidityMonitor(validity, on_validity_warning).bind(db)
         if self.start_from_linear:

@@ -220,12 +220,8 @@ class SeaSimulator(SimulatorBase):
         self._prepare_speed()
         tp = 2.0 * math.pi / self._peak_we
         self._ramp_duration = p["ramp_periods"] * tp
-        self.time = 0.0
+        self._start_at_rest(np.zeros((2, self._poles.size), dtype=complex))  # (Y_a, Y_b)/pole
         self._set_phase_reference(0.0, self.sea.phase)
-        self._y = [0.0, 0.0, 0.0, 0.0]
-        self._Y = np.zeros((2, self._poles.size), dtype=complex)   # (Y_a, Y_b) per pole
-        self._ext3 = self._ext5 = 0.0
-        self.clamp_events = 0
 
     # -- preparation ----------------------------------------------------------------------------
     def _radiation_tables(self):

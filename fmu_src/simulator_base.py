@@ -238,6 +238,16 @@ class SimulatorBase:
                              "pitch_velocity]")
         self._y = [float(q) for q in v]
 
+    def _start_at_rest(self, extra_states=None):
+        """Time 0, the hull at rest in its running attitude, no external force, no clamped
+        lookups; ``extra_states``: the radiation model's own states at rest (None: none)."""
+        self.time = 0.0
+        self._y = [0.0, 0.0, 0.0, 0.0]
+        if extra_states is not None:
+            self._Y = extra_states
+        self._ext3 = self._ext5 = 0.0
+        self.clamp_events = 0
+
     def _restore_motion(self, s):
         """The part of a stored state (:meth:`get_state`'s dict) every simulator has: time,
         (xi3, xi5, xi3', xi5'), external force, clamp count, validity episodes (a missing key
