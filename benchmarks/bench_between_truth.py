@@ -22,6 +22,10 @@ Printed per speed, heave / pitch, max over the points in % of the peak of (b) (a
 |a - b|, |c - b|, |c - a|, at the samples and between them.  If |c - b| < |a - b| between the
 samples, the reference's linear interpolation is the error, not the memory model.
 ``--fd-interpolants``: also the cubic-spline and PCHIP interpolants of the samples against (b).
+``--emulate``: from the true values at every k/8 point, databases with a refined axis (69,
+107, 213 w_e) and fits with another basis spacing or without the a(0) cap, each held to the
+issue's check on its own axis (also at points off the fit's rows) and to the true RAO
+(:func:`emulate`).
 """
 from __future__ import annotations
 
@@ -167,6 +171,101 @@ def print_results(results, title):
     sys.stdout.flush()
 
 
+# --- --emulate: refined databases and other fits, from the true coefficients at k/8 ---------
+EMULATIONS = (("54", {}), ("54", {"spacing": 0.05}), ("54", {"cap_weight": 0.0}),
+              ("69", {}), ("107", {}), ("213", {}), ("213", {"cap_weight": 0.0}))
+
+
+def emulated_fit(D, aD, bD, a_inf, spacing=None, cap_weight=None):
+    """memory_radiation.passive_fit of every station at the design draught on the axis ``D``
+    (values aD, bD (n_x, n_D)), with the basis spacing and the a(0)-cap row's weight optionally
+    changed: (weights (n_x, P), poles (P,))."""
+    from fmu_src import memory_radiation as mr
+    poles = mr.basis_poles(float(D[-1]), mr.BASIS_SPACING if spacing is None else spacing)
+    tr = mr.elementary_transforms(mr.fit_rows(D), poles)
+    W = np.zeros((aD.shape[0], poles.size))
+    keep = mr.CAP_WEIGHT
+    mr.CAP_WEIGHT = keep if cap_weight is None else max(cap_weight, 1e-9)
+    try:
+        for i in range(aD.shape[0]):
+            if np.any(bD[i]):
+                W[i] = mr.passive_fit(D, aD[i], bD[i], poles, float(a_inf[i]), tr)[0]
+    finally:
+        mr.CAP_WEIGHT = keep
+    return W, poles
+
+
+class LevelCoefficients:
+    """sim.fit's coefficients with the design-draught level (padded index j + 1) replaced by a
+    fit (W, poles, a_inf) or by the linear interpolant of (D, aD, bD)."""
+    def __init__(self, sim, j, fit=None, table=None):
+        self.f0, self.j, self.fit, self.table = sim.fit, j, fit, table
+
+    def coefficients(self, we):
+        from fmu_src.memory_radiation import elementary_transforms
+        a, b = self.f0.coefficients(we)
+        if self.fit is not None:
+            W, poles, a_inf = self.fit
+            bk, Sk = elementary_transforms(we, poles)
+            a[:, self.j + 1], b[:, self.j + 1] = a_inf[:, None] - (W @ Sk.T) / we, W @ bk.T
+        else:
+            D, aD, bD = self.table
+            a[:, self.j + 1] = np.stack([np.interp(we, D, r) for r in aD])
+            b[:, self.j + 1] = np.stack([np.interp(we, D, r) for r in bD])
+        return a, b
+
+
+def emulate(db, sims, j, T8, a8, b8, configs=EMULATIONS):
+    """Per axis (54: shipped; 69: + the midpoints up to 12.2 rad/s; 107: + every midpoint; 213:
+    + the points k/4) and fit: the issue's check on that axis (fit against its linear
+    reference at its samples "s", at 1/4, 1/2, 3/4 between them "q" = the fit's rows, and at
+    the odd k/8 "off" (off the rows: ripple)) and both against the true RAO at every k/8 point
+    of the shipped axis; max % of the peak, heave / pitch."""
+    w = np.asarray(db.omega, float)
+    a_inf = np.asarray(db.added_mass_infinite, float)[:, j]
+
+    def on(grid):
+        k = np.abs(T8[:, None] - grid[None, :]).argmin(0)
+        assert np.allclose(T8[k], grid)
+        return a8[:, k], b8[:, k]
+
+    def rao(sim, pts, src):
+        U = sim.forward_speed
+        lo, hi = wave_frequency_range(db, U)
+        w0 = w0_of(pts, U, db.g)
+        ok = (w0 >= lo) & (w0 <= hi)
+        return raos(sim, w0[ok], src)
+
+    low = w[w <= 12.2]
+    axes = {"54": w, "69": np.sort(np.concatenate((w, 0.5 * (low[:-1] + low[1:])))),
+            "107": subdivided(w, 2), "213": subdivided(w, 4)}
+    for name, opts in configs:
+        D = axes[name]
+        aD, bD = on(D)
+        t0 = time.perf_counter()
+        W, poles = emulated_fit(D, aD, bD, a_inf, **opts)
+        sec = time.perf_counter() - t0
+        q = np.setdiff1d(subdivided(D, 4), D)
+        off = np.setdiff1d(np.round(subdivided(D, 8), 10), np.round(subdivided(D, 4), 10))
+        print(f"axis {name} ({D.size} w_e), fit {opts or 'as shipped'}: "
+              f"{int((W.max(0) > 0).sum())} kernels at the design draught, {sec:.1f} s")
+        for fn, sim in sims.items():
+            fit = LevelCoefficients(sim, j, fit=(W, poles, a_inf))
+            lin = LevelCoefficients(sim, j, table=(D, aD, bD))
+            res = {k: (rao(sim, p, fit), rao(sim, p, lin)) for k, p in
+                   (("s", D), ("q", q), ("off", off))}
+            pk = [max(np.abs(res[k][1][m]).max() for k in res) for m in (0, 1)]
+            cells = [f"{k} " + " / ".join(f"{100 * np.abs(F[m] - L[m]).max() / pk[m]:.2f}"
+                                         for m in (0, 1)) for k, (F, L) in res.items()]
+            tru = rao(sim, T8, LevelCoefficients(sim, j, table=(T8, a8, b8)))
+            pt = [np.abs(tru[m]).max() for m in (0, 1)]
+            for lab, src in (("fit", fit), ("linear", lin)):
+                h = rao(sim, T8, src)
+                cells.append(f"{lab}-true " + " / ".join(
+                    f"{100 * np.abs(h[m] - tru[m]).max() / pt[m]:.2f}" for m in (0, 1)))
+            print(f"  Fn {fn:<5}: " + " | ".join(cells), flush=True)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
@@ -174,6 +273,8 @@ def main(argv=None):
     ap.add_argument("--subdivide", type=int, default=4,
                     help="true coefficients at the points k/N between the samples (N = 4: the "
                          "check's 1/4, 1/2, 3/4; N = 8: also the points between the fit's rows)")
+    ap.add_argument("--emulate", action="store_true",
+                    help="also refined axes and other fits, from the true values at k/8")
     args = ap.parse_args(argv)
     build = load_build_script()
     path = build.build_or_reuse_database(build.DEFAULT_HULL,
@@ -196,6 +297,11 @@ def main(argv=None):
     extra = ("cubic", "pchip") if args.fd_interpolants else ()
     print_results(compare(db, sim_of, j, rows, a_t, b_t, (0.0, 0.226, 0.677), extra),
                   "RAO differences, heave / pitch, % of the peak of the true RAO (at w_e):")
+    if args.emulate:
+        T8 = subdivided(db.omega, 8)
+        a8, b8, sec = true_coefficients(db, build.DEFAULT_HULL, T8, args.workers,
+                                        build.CACHE_DIR / f"{path.stem}-true-between-8.npz")
+        emulate(db, {fn: sim_of(fn) for fn in (0.0, 0.226, 0.677)}, j, T8, a8, b8)
 
 
 if __name__ == "__main__":

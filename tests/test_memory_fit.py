@@ -64,15 +64,19 @@ def test_memory_rao_within_1_percent_of_the_frequency_domain_at_every_sample(shi
     assert max(err) < 0.01, err
 
 
-@pytest.mark.xfail(strict=True, reason="issue 18 item 3 between samples NOT met: the "
-                   "frequency-domain model's linear interpolant of a33, b33 is not what a causal "
-                   "(Kramers-Kronig) model of the same samples can follow; measured 3.1-4.6 % "
-                   "(docs/time_domain.md 13.3)")
+@pytest.mark.xfail(strict=True, reason="issue 18 item 3 between samples NOT met on the "
+                   "shipped 54-w database: its 0.71 rad/s spacing under-samples a33, b33 (the "
+                   "linear reference is itself 1.8-4.5 % of the peak off the RAO of the true 2D "
+                   "coefficients there) and the fit's a(0) cap and 0.1 rad/s basis cost 1-2 % "
+                   "more; measured 3.0-4.6 % (docs/validation/between_samples.md)")
 def test_memory_rao_within_2_percent_of_the_frequency_domain_between_samples(shipped_db):
     """The goal between samples: at the points 1/4, 1/2, 3/4 between the samples around the
     heave-pitch and gap resonances (w_e 4.35-7.91 rad/s, where the worst points are), within
     2 % of the peak at Fn 0.226 (measured 4.6 % heave at w_e 6.84).  Kept as a strict xfail:
-    it fails loudly (XPASS) once a fit meets it."""
+    it fails loudly (XPASS) once a fit meets it.  These points are also rows of the fit
+    (memory_radiation.fit_rows): a fit that meets them must be checked off its rows too (a
+    0.05 rad/s basis meets them, 0.11 %, but is 28 % off at the points 1/8 between the samples:
+    benchmarks/bench_between_truth.py --emulate)."""
     w = shipped_db.omega
     k = np.flatnonzero((w >= 4.3) & (w <= 8.0))
     mid = np.concatenate([w[k[:-1]] + f * (w[k[1:]] - w[k[:-1]]) for f in (0.25, 0.5, 0.75)])
@@ -87,3 +91,48 @@ def test_removed_resolved_fit_is_refused_by_name(wigley_db):
         SeaSimulator(wigley_db, wave_amplitude=0.0, memory_fit="resolved")
     with pytest.raises(ValueError, match="is not one of"):
         SeaSimulator(wigley_db, wave_amplitude=0.0, memory_fit="sharp")
+
+
+def test_between_samples_the_shipped_axis_under_samples_the_coefficients(shipped_db):
+    """Why the check between samples fails (benchmarks/bench_between_truth.py,
+    docs/validation/between_samples.md): the true 2D coefficients between the samples, from the
+    database's own section solver (same station, panels, gap_damping), are one causal set, and
+    the shipped axis (0.71 rad/s) under-samples them.  Midship at the design draught: the
+    solver reproduces the database at its samples (same solver, 1e-12), and Kramers-Kronig
+    (Ogilvie: a - a_inf = (2/pi) PV int b/(w'^2 - w^2)) misses the database's a33 by > 2.5 % of
+    its range with the piecewise-linear b33 of the 54 samples (measured 3.4 % at 4.35 rad/s,
+    the sharp drop of b33), but holds within 1 % between 2.5 and 10 rad/s with b33 solved also
+    at the points 1/4, 1/2, 3/4 between the samples up to 12.2 rad/s (measured 0.6 %).  So the
+    linear interpolant (the frequency-domain reference) is not what the 2D sections give
+    between the samples, and a causal model of the 54 samples cannot be both: the remedy is
+    more samples, not another interpolant or fit."""
+    from build_script import load_build_script
+    from database_builder.hull import load_hull
+    from database_builder.section import solve_section
+    from test_infinite_frequency import kramers_kronig_added_mass
+    db = shipped_db
+    hull = load_hull(load_build_script().DEFAULT_HULL)
+    i = int(np.argmin(np.abs(db.x)))
+    j = int(np.argmin(np.abs(db.draught - hull.design_draught)))
+    st = hull.stations[i]
+    w = np.asarray(db.omega, float)
+    a, b = db.added_mass[i, j], db.radiation_damping[i, j]
+    a_inf, span = db.added_mass_infinite[i, j], np.ptp(db.added_mass[i, j])
+    low = w[w <= 12.2]
+    mid = (low[:-1, None] + np.array([0.25, 0.5, 0.75])[None, :] * np.diff(low)[:, None]).ravel()
+    probe = np.concatenate((w[[2, 4, 8]], mid))
+    r = solve_section(st.y, st.z, hull.design_draught, hull.separation, probe, (), rho=hull.rho,
+                      g=hull.g, n_panels=int(db.attrs["n_panels"]),
+                      gap_damping=float(db.attrs["gap_damping"]))
+    np.testing.assert_allclose(r.radiation_damping[:3], b[[2, 4, 8]], rtol=1e-12)
+    np.testing.assert_allclose(r.added_mass[:3], a[[2, 4, 8]], rtol=1e-12)
+    wf = np.concatenate((w, mid))
+    order = np.argsort(wf)
+    wf, af, bf = (np.concatenate(v)[order] for v in ((w, mid), (a, r.added_mass[3:]),
+                                                        (b, r.radiation_damping[3:])))
+    k = (w > 2.5) & (w <= 10.0)
+    coarse = np.abs(a[k] - a_inf - kramers_kronig_added_mass(w, b, w[k])) / span
+    kf = (wf > 2.5) & (wf <= 10.0)
+    fine = np.abs(af[kf] - a_inf - kramers_kronig_added_mass(wf, bf, wf[kf])) / span
+    assert coarse.max() > 0.025, coarse.max()
+    assert fine.max() < 0.01, fine.max()
