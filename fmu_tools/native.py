@@ -33,16 +33,19 @@ MODEL_IDENTIFIER = "CatamaranMotionsNative"
 DATABASE_RESOURCE = "catamaran_database.bin"
 #: the kernel (no FMI layer): the one simulator (simulator.c), its two radiation strategies
 #: (radiation_frequency.c, radiation_memory.c), the sea (sea_state.c: the components,
-#: sea_excitation.c: their exciting forces), the hull and its tables (model.c), the hooks
+#: sea_excitation.c: their exciting forces), the hull and its tables (model.c), the sectional
+#: values at one point of the database axes that both strategies gather (section_values.c), the
+#: hooks
 KERNEL_SOURCES = ("simulator.c", "radiation_frequency.c", "radiation_memory.c", "sea_state.c",
                   "sea_excitation.c", "model.c", "validity.c", "viscous.c", "physical_range.c",
-                  "step_rule.c", "wave_table.c", "pytext.c", "pcg64.c", "loads.c")
+                  "step_rule.c", "wave_table.c", "pytext.c", "pcg64.c", "loads.c",
+                  "section_values.c")
 #: the model (both FMI versions: the slave's checks and messages, the FMU-state box) and kernel;
 #: the generic layer of each version is LAYERS[version]
 MODEL_SOURCES = ("catamaran_fmu.c", "fmu_state.c") + KERNEL_SOURCES
 MODEL_HEADERS = ("model.h", "simulator.h", "validity.h", "viscous.h", "sea.h", "wave_table.h",
                  "pytext.h", "pytext_printable.h", "pcg64.h", "physical_range.h", "step_rule.h",
-                 "fmu_model.h", "fmu_state.h", "loads.h")
+                 "fmu_model.h", "fmu_state.h", "loads.h", "section_values.h")
 #: per FMI version: the layer's sources and headers (its fmu_types.h: the interface's types)
 LAYERS = {"2.0": (("fmi2/fmi2Functions.c",), ("fmi2/fmu_types.h",)),
           "3.0": (("fmi3/fmi3Functions.c",), ("fmi3/fmu_types.h", "fmi3/fmi3Functions.h",

@@ -5,6 +5,7 @@
  */
 #include "model.h"
 #include "physical_range.h"
+#include "section_values.h"
 #include "validity.h"
 #include "viscous.h"
 
@@ -650,18 +651,6 @@ int cat_check_frequency_and_speed(const CatHull *h, double w0, double U, char *e
     return 0;
 }
 
-static void axis_weights(const double *axis, int n, double v, int *i0, int *i1, double *w) {
-    int i;
-    if (n == 1) { *i0 = *i1 = 0; *w = 0.0; return; }
-    i = search_right(axis, n, v) - 1;
-    if (i < 0) i = 0;
-    if (i > n - 2) i = n - 2;
-    *i0 = i; *i1 = i + 1;
-    *w = (v - axis[i]) / (axis[i + 1] - axis[i]);
-    if (*w < 0.0) *w = 0.0;
-    if (*w > 1.0) *w = 1.0;
-}
-
 static double sgn(double v) { return (v > 0) - (v < 0); }
 
 static double pchip_edge(double h0, double h1, double m0, double m1) {  /* scipy _edge_case */
@@ -747,17 +736,6 @@ static double interaction_weight(const CatHull *h, int i, double U, double omega
     return t * t * (3.0 - 2.0 * t);
 }
 
-/* blend_interaction: the isolated values (a, b, f_D re/im) or w twin + (1 - w) isolated */
-static void blend_interaction(int form, double w, const double iso[4], double *station, int nl,
-                              int p) {
-    static const int col[4] = {WR_A, WR_B, WR_FDRE, WR_FDIM};
-    int c;
-    for (c = 0; c < 4; c++) {
-        double *v = station + col[c] * nl + p;
-        *v = form == CAT_HI_NONE ? iso[c] : w * *v + (1.0 - w) * iso[c];
-    }
-}
-
 /* numpy.gradient(a, x) at station i (second order inside, first order at the ends) from the
  * values a3 = (a[i-1], a[i], a[i+1]) (the missing ones at the ends unused) */
 double cat_gradient_x(const double *x, int nx, int i, const double a3[3]) {
@@ -777,34 +755,32 @@ double cat_gradient_x(const double *x, int nx, int i, const double a3[3]) {
  * sections of zero beam carry no force.  ``lv``: the padded level values of every station */
 static void relative_motion_diffraction(const CatHull *h, double *lv, double U, double w0) {
     const CatDatabase *db = h->db;
-    int i, j, nx = h->n_x, nd = db->n_d, nl = h->n_lv;
+    int i, j, c, nx = h->n_x, nd = db->n_d, nl = h->n_lv;
     size_t st = (size_t)NWC * nl;
-    double bmax = 0.0;
-    for (i = 0; i < nx * nd; i++)
-        bmax = db->waterline_beam[i] > bmax ? db->waterline_beam[i] : bmax;
+    double bmax = cat_beam_max(db);
     for (i = 0; i < nx; i++) {
         for (j = 0; j < nd; j++) {
             int p = j + h->prepended_zero;
             const double *a = lv + WR_A * nl + p;           /* a33 at this level, station i */
-            double *v = lv + (size_t)i * st;
-            double a3[3];
+            double *v = lv + (size_t)i * st, a3[3], vals[NWC];
             a3[0] = i > 0 ? a[(size_t)(i - 1) * st] : 0.0;
             a3[1] = a[(size_t)i * st];
             a3[2] = i < nx - 1 ? a[(size_t)(i + 1) * st] : 0.0;
-            cat_relative_motion_force(db, (size_t)i * nd + j, bmax > 0 ? bmax : 1e-300, w0, U,
-                                      v[WR_A * nl + p], v[WR_B * nl + p],
-                                      cat_gradient_x(h->x, nx, i, a3), v[WR_FK * nl + p],
-                                      &v[WR_FDRE * nl + p], &v[WR_FDIM * nl + p]);
+            for (c = 0; c < NWC; c++) vals[c] = v[c * nl + p];
+            cat_section_relative_motion(db, h->x, i, (size_t)i * nd + j, a3, bmax, w0, U, vals);
+            v[WR_FDRE * nl + p] = vals[WR_FDRE];
+            v[WR_FDIM * nl + p] = vals[WR_FDIM];
         }
     }
 }
 
 int cat_prepare(const CatHull *h, double w0, double U, CatTables *t, char *err) {
     const CatDatabase *db = h->db;
-    int i, j, m, c, io0, io1, jk0, jk1, id0, id1, nx = h->n_x, nl = h->n_lv, nf = h->n_fine;
+    int i, j, m, c, nx = h->n_x, nl = h->n_lv, nf = h->n_fine;
     int nd = db->n_d, no = db->n_omega, nk = db->n_k;
-    double g = db->g, k, we, wo, wk, w_d, wd;
+    double g = db->g, k, we, w_d;
     double *lvbuf, *station, dk[512];
+    CatAxisPoint pt;
     if (cat_check_frequency_and_speed(h, w0, U, err) != 0) return -1;
     if (nl > 512) { cat_fail(err, "more than 511 draught levels"); return -1; }
     k = w0 * w0 / g;                                                   /* eq. (2) */
@@ -813,12 +789,9 @@ int cat_prepare(const CatHull *h, double w0, double U, CatTables *t, char *err) 
     if (we > db->omega[no - 1]) we = db->omega[no - 1];
     if (k < db->wavenumber[0]) k = db->wavenumber[0];
     if (k > db->wavenumber[nk - 1]) k = db->wavenumber[nk - 1];
-    axis_weights(db->omega, no, we, &io0, &io1, &wo);
     /* the diffraction force at w_e, or at w0 for excitation_form "zero_speed" */
     w_d = h->excitation_form == CAT_EXC_ZERO_SPEED ? w0 : we;
-    w_d = w_d < db->omega[0] ? db->omega[0] : (w_d > db->omega[no - 1] ? db->omega[no - 1] : w_d);
-    axis_weights(db->omega, no, w_d, &id0, &id1, &wd);
-    axis_weights(db->wavenumber, nk, k, &jk0, &jk1, &wk);
+    cat_axis_point(db, we, w_d, k, &pt);                  /* section_values.c */
     t->wave_frequency = w0; t->forward_speed = U; t->omega_e = we; t->k = k;
     /* the padded level values of every station (NWC columns of nl levels each): the
      * relative-motion hook needs d a33/dx across the stations before the fine tables */
@@ -833,42 +806,13 @@ int cat_prepare(const CatHull *h, double w0, double U, CatTables *t, char *err) 
         ws[5] = w * x * t->c[i]; ws[6] = w * x * t->s[i];
         ws[7] = h->d_rest[i] * inv; ws[8] = -inv; ws[9] = x * inv; ws[10] = t->c[i] * inv;
         ws[11] = -t->s[i] * inv;
-        /* omega / wavenumber interpolation at this station, on the padded levels */
+        /* the sectional values at (w_e, k) on the padded levels (section_values.c) */
         double wi = h->hull_interaction == CAT_HI_FULL ? 1.0
                     : h->hull_interaction == CAT_HI_NONE ? 0.0 : interaction_weight(h, i, U, we);
-        for (c = 0; c < NWC; c++) station[c * nl] = 0.0;
         for (j = 0; j < nd; j++) {
-            size_t ij = (size_t)i * nd + j;
-            const double *A = db->added_mass + ij * no, *B = db->radiation_damping + ij * no;
-            const double *F = db->froude_krylov + ij * nk;
-            const double *Fm = db->froude_krylov_moment + ij * nk;
-            const double *Dr = db->diffraction_re + ij * no * nk;
-            const double *Di = db->diffraction_im + ij * no * nk;
-            int p = j + h->prepended_zero;
-            station[0 * nl + p] = (1 - wo) * A[io0] + wo * A[io1];
-            station[1 * nl + p] = (1 - wo) * B[io0] + wo * B[io1];
-            station[2 * nl + p] = (1 - wk) * F[jk0] + wk * F[jk1];
-            station[5 * nl + p] = (1 - wk) * Fm[jk0] + wk * Fm[jk1];
-            station[3 * nl + p] =
-                (1 - wd) * ((1 - wk) * Dr[id0 * nk + jk0] + wk * Dr[id0 * nk + jk1])
-                + wd * ((1 - wk) * Dr[id1 * nk + jk0] + wk * Dr[id1 * nk + jk1]);
-            station[4 * nl + p] =
-                (1 - wd) * ((1 - wk) * Di[id0 * nk + jk0] + wk * Di[id0 * nk + jk1])
-                + wd * ((1 - wk) * Di[id1 * nk + jk0] + wk * Di[id1 * nk + jk1]);
-            if (h->hull_interaction != CAT_HI_FULL) {  /* hook: demi-hull interaction */
-                const double *Ai = db->added_mass_isolated + ij * no;
-                const double *Bi = db->radiation_damping_isolated + ij * no;
-                const double *Dri = db->diffraction_isolated_re + ij * no * nk;
-                const double *Dii = db->diffraction_isolated_im + ij * no * nk;
-                double iso[4];
-                iso[0] = (1 - wo) * Ai[io0] + wo * Ai[io1];
-                iso[1] = (1 - wo) * Bi[io0] + wo * Bi[io1];
-                iso[2] = (1 - wd) * ((1 - wk) * Dri[id0 * nk + jk0] + wk * Dri[id0 * nk + jk1])
-                         + wd * ((1 - wk) * Dri[id1 * nk + jk0] + wk * Dri[id1 * nk + jk1]);
-                iso[3] = (1 - wd) * ((1 - wk) * Dii[id0 * nk + jk0] + wk * Dii[id0 * nk + jk1])
-                         + wd * ((1 - wk) * Dii[id1 * nk + jk0] + wk * Dii[id1 * nk + jk1]);
-                blend_interaction(h->hull_interaction, wi, iso, station, nl, p);
-            }
+            double v[NWC];
+            cat_section_values(db, &pt, (size_t)i * nd + j, h->hull_interaction, wi, v);
+            for (c = 0; c < NWC; c++) station[c * nl + j + h->prepended_zero] = v[c];
         }
         for (c = 0; c < NWC; c++) station[c * nl] = 0.0;     /* the d = 0 level is dry */
     }

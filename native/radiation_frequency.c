@@ -6,6 +6,7 @@
  */
 #include "loads.h"
 #include "model.h"
+#include "section_values.h"
 #include "simulator.h"
 #include "validity.h"
 #include "viscous.h"
@@ -359,15 +360,6 @@ void cat_sim_station_values(CatSimulator *s, double *station, double *a, double 
         cat_lookup_stations(&s->hull, &s->tab, s->st.y[0], s->st.y[1], *a, *b, yl, station);
 }
 
-/* np.interp(d, grid, row) with d clipped to the grid (HullModel._interp_rows) */
-static double interp_rows(const double *grid, const double *row, int n, double d) {
-    int j;
-    if (!(d > grid[0])) return row[0];
-    if (d >= grid[n - 1]) return row[n - 1];
-    for (j = 0; j < n - 2 && grid[j + 1] < d; j++) {}
-    return row[j] + (d - grid[j]) / (grid[j + 1] - grid[j]) * (row[j + 1] - row[j]);
-}
-
 /* Simulator.station_forces (fmu_src/model.py, docs/loads.md s. 6): every part's per-station
  * densities at the current state (loads.h), from the sectional values of the lookup (at the
  * draught of eq. 3 in quasi-non-linear mode, at rest in linear mode), wave = R zeta0
@@ -467,9 +459,10 @@ int cat_sim_station_forces(CatSimulator *s, const double *accelerations, CatStat
         /* hydrostatic */
         if (linear) {
             double dr = h->d_rest[i];
-            double Bw = interp_rows(h->levels, h->Bw_levels + (size_t)i * h->n_lv, h->n_lv, dr);
-            double S = interp_rows(h->fine, h->S_fine + (size_t)i * h->n_fine, h->n_fine, dr);
-            double M1 = interp_rows(h->fine, h->M1_fine + (size_t)i * h->n_fine, h->n_fine, dr);
+            size_t il = (size_t)i * h->n_lv, jf = (size_t)i * h->n_fine;
+            double Bw = cat_interp_clipped(h->levels, h->Bw_levels + il, h->n_lv, dr);
+            double S = cat_interp_clipped(h->fine, h->S_fine + jf, h->n_fine, dr);
+            double M1 = cat_interp_clipped(h->fine, h->M1_fine + jf, h->n_fine, dr);
             f->q[CAT_PART_HYDROSTATIC * nx + i] = -rgn * Bw * (y3 - x[i] * y5);
             f->m[CAT_PART_HYDROSTATIC * nx + i] = -rgn * (M1 - zg * S) * y5;
         } else {

@@ -147,8 +147,8 @@ static int rest_sums(CatSea *s, char *err) {
 
 /* ------------------------------------------------------------------ per forward speed */
 static void free_speed(CatSea *s) {
-    free(s->k); free(s->wave); free(s->Y_rest); free(s->axis_index); free(s->axis_weight);
-    s->axis_index = NULL; s->axis_weight = NULL;
+    free(s->k); free(s->wave); free(s->Y_rest); free(s->axis);
+    s->axis = NULL;
     s->k = s->we = s->amp2 = s->uq = s->Ec = s->Es = s->wave = s->Y_rest = NULL;
     free(s->drag_c);
     s->drag_c = s->drag_ze = s->drag_W = NULL;
@@ -913,15 +913,6 @@ int cat_sea_set_state(CatSea *s, const void *buffer, size_t size, char *err) {
 }
 
 /* ------------------------------------------------------------------ per-station forces */
-/* np.interp(d, levels, row) with d clipped to the levels (HullModel._interp_rows) */
-static double interp_levels(const double *lv, const double *row, int n, double d) {
-    int j;
-    if (!(d > lv[0])) return row[0];
-    if (d >= lv[n - 1]) return row[n - 1];
-    for (j = 0; j < n - 2 && lv[j + 1] < d; j++) {}
-    return row[j] + (d - lv[j]) / (lv[j + 1] - lv[j]) * (row[j + 1] - row[j]);
-}
-
 /* SeaSimulator.station_forces: the per-station force densities of every part at the current
  * state (loads.h CatStationForces, fmu_src/station_forces.py); f must hold n_x stations.
  * Radiation: -(a_inf (xi3'' - x xi5'' + U xi5') + r) per unit length, U P_c at the ends and
@@ -972,8 +963,9 @@ int cat_sea_station_forces(CatSea *s, const double *accelerations, CatStationFor
         double e = i == 0 ? -1.0 : (i == nx - 1);
         Pc = s->p.convect_memory ? ainf[i] * Vs + mu[i] : ainf[i] * Vs;
         if (linear) {
-            double Bw = interp_levels(s->hull.levels, s->hull.Bw_levels + (size_t)i * s->hull.n_lv,
-                                      s->hull.n_lv, s->hull.d_rest[i]);
+            double Bw = cat_interp_clipped(s->hull.levels,
+                                           s->hull.Bw_levels + (size_t)i * s->hull.n_lv,
+                                           s->hull.n_lv, s->hull.d_rest[i]);
             f->q[CAT_PART_HYDROSTATIC * nx + i] = -rgn * Bw * (y3 - x[i] * y5);
         } else {
             const double *o0 = s0 + (size_t)i * CAT_NSV;

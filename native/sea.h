@@ -12,6 +12,7 @@
 #include <stddef.h>
 #include "loads.h"
 #include "model.h"
+#include "section_values.h"
 #include "validity.h"
 
 /* sea_state (fmu_src/sea_state.py SEA_STATES, in that order) */
@@ -110,9 +111,7 @@ typedef struct {
     double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
     double *wave;                   /* (n_x * n_lv, L) rows (excitation_tables) */
     double *Y_rest;                 /* (4, L) */
-    int *axis_index;                /* per component: wavenumber j0, j1, omega_e i0, i1, f_D's
-                                     * omega i0, i1 */
-    double *axis_weight;            /* per component: tk, tw (omega_e), tw (f_D) */
+    CatAxisPoint *axis;             /* per component: its point of the database axes */
     double beam_max;                /* largest waterline beam (relative_motion) */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, omega_force, C[4];
     double dropped;                 /* SeaSimulator.dropped_energy_fraction: the energy share of

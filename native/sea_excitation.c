@@ -37,21 +37,6 @@ void cat_sea_level_index(const CatSea *s, double d, int *j, double *t) {
     *t = u - *j;
 }
 
-/* axis_weights (irregular_excitation.py): indices and weight on an increasing axis */
-static void axis_weights(const double *axis, int n, double v, int *i0, int *i1, double *w) {
-    int lo = 0, hi = n, i;
-    if (n == 1) { *i0 = *i1 = 0; *w = 0.0; return; }
-    v = v < axis[0] ? axis[0] : (v > axis[n - 1] ? axis[n - 1] : v);
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (v < axis[mid]) hi = mid; else lo = mid + 1;
-    }
-    i = lo - 1;
-    i = i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
-    *i0 = i; *i1 = i + 1;
-    *w = (v - axis[i]) / (axis[i + 1] - axis[i]);
-}
-
 /* SeaSimulator._set_speed_term_vector: (U/omega_e)(-a, a) of the diffraction speed terms, 0 for
  * the excitation forms without them (sea_options.has_speed_terms: only "paper") */
 void cat_sea_speed_terms(CatSea *s) {
@@ -63,57 +48,33 @@ void cat_sea_speed_terms(CatSea *s) {
     }
 }
 
-/* a33 (or b33) of station i, draught c at the component's encounter frequency (sea_options
- * along_omega: linear along omega, clamped) */
-static double along_omega(const CatDatabase *db, const double *v, int i, int c, int i0, int i1,
-                          double tw) {
-    const double *r = v + ((size_t)i * db->n_d + c) * db->n_omega;
-    return r[i0] * (1 - tw) + r[i1] * tw;
-}
-
 /* fmu_src/sea_options.py component_diffraction with hull_interaction "full" or "none" (the
- * isolated demi-hull coefficients): the sectional
- * f_D (fr, fi) of component j at station i, draught c in the excitation form of the sea
- * (f_D at omega_e, at omega_0 for "zero_speed" -- the weights *wd passed --, the relative-motion
- * force for "relative_motion", scaled by omega_0/omega_e for "wave_frequency") */
-static void component_diffraction(const CatSea *s, int i, int c, int j, double *fr, double *fi) {
+ * isolated demi-hull coefficients): the sectional values v (section_values.c) of component j at
+ * station i, draught c, with f_D in the excitation form of the sea (f_D at omega_e, at omega_0
+ * for "zero_speed" -- the component's axis point --, the relative-motion force for
+ * "relative_motion", scaled by omega_0/omega_e for "wave_frequency") */
+static void component_values(const CatSea *s, int i, int c, int j, double v[NWC]) {
     const CatDatabase *db = s->db;
-    const int *ix = s->axis_index + 6 * j;
-    const double *tx = s->axis_weight + 3 * j;
-    int nk = db->n_k, no = db->n_omega, nd = db->n_d, nx = db->n_x;
-    int j0 = ix[0], j1 = ix[1], i0 = ix[4], i1 = ix[5];        /* wavenumber, omega of f_D */
-    double tk = tx[0], tw = tx[2], w0 = s->sea.frequency[j];
-    size_t q = (size_t)i * nd + c;
-    int iso = s->p.hull_interaction == CAT_HI_NONE;     /* blend_interaction "none": isolated */
-    const double *A33 = iso ? db->added_mass_isolated : db->added_mass;
-    const double *B33 = iso ? db->radiation_damping_isolated : db->radiation_damping;
+    const CatAxisPoint *pt = s->axis + j;
+    int nd = db->n_d, nx = db->n_x, hi = s->p.hull_interaction;
+    double w0 = s->sea.frequency[j], wt = hi == CAT_HI_NONE ? 0.0 : 1.0;
+    cat_section_values(db, pt, (size_t)i * nd + c, hi, wt, v);
     if (s->p.excitation_form == CAT_EXC_RELATIVE_MOTION) {    /* excitation.py, eq. per level */
-        const double *FK = db->froude_krylov + q * nk;
-        double fk = FK[j0] * (1 - tk) + FK[j1] * tk, a3[3], a, b;
-        int m, io0 = ix[2], io1 = ix[3];
-        double two = tx[1];
-        a = along_omega(db, A33, i, c, io0, io1, two);
-        b = along_omega(db, B33, i, c, io0, io1, two);
+        double a3[3];
+        int m;
         for (m = 0; m < 3; m++) {          /* a33 of the neighbours: d a33/dx (numpy.gradient) */
             int ii = i - 1 + m;
-            a3[m] = ii >= 0 && ii < nx ? along_omega(db, A33, ii, c, io0, io1, two) : 0.0;
+            a3[m] = ii >= 0 && ii < nx ? cat_section_added_mass(db, pt, (size_t)ii * nd + c, hi, wt)
+                                       : 0.0;
         }
-        cat_relative_motion_force(db, q, s->beam_max, w0, s->st.forward_speed, a, b,
-                                  cat_gradient_x(s->hull.x, nx, i, a3), fk, fr, fi);
+        cat_section_relative_motion(db, s->hull.x, i, (size_t)i * nd + c, a3, s->beam_max, w0,
+                                    s->st.forward_speed, v);
         return;
-    }
-    {
-        const double *Dr = (iso ? db->diffraction_isolated_re : db->diffraction_re) + q * no * nk;
-        const double *Di = (iso ? db->diffraction_isolated_im : db->diffraction_im) + q * no * nk;
-        size_t a00 = (size_t)i0 * nk + j0, a01 = (size_t)i0 * nk + j1;
-        size_t a10 = (size_t)i1 * nk + j0, a11 = (size_t)i1 * nk + j1;
-        *fr = (1 - tw) * ((1 - tk) * Dr[a00] + tk * Dr[a01]) + tw * ((1 - tk) * Dr[a10] + tk * Dr[a11]);
-        *fi = (1 - tw) * ((1 - tk) * Di[a00] + tk * Di[a01]) + tw * ((1 - tk) * Di[a10] + tk * Di[a11]);
     }
     if (s->p.excitation_form == CAT_EXC_WAVE_FREQUENCY) {
         double r = w0 / s->we[j];
-        *fr *= r;
-        *fi *= r;
+        v[WR_FDRE] *= r;
+        v[WR_FDIM] *= r;
     }
 }
 
@@ -158,7 +119,7 @@ int cat_sea_excitation_tables(CatSea *s, double lo, double hi, char *err) {
     const CatDatabase *db = s->db;
     const CatWaves *sea = &s->sea;
     double U = s->st.forward_speed, g = db->g;
-    int n = sea->n, nx = db->n_x, nd = db->n_d, no = db->n_omega, nk = db->n_k;
+    int n = sea->n, nx = db->n_x, nd = db->n_d;
     int nl = s->nlev, pz = s->hull.prepended_zero;
     int complete = s->p.froude_krylov_form == CAT_FK_COMPLETE;
     int i, j, c, L;
@@ -168,9 +129,8 @@ int cat_sea_excitation_tables(CatSea *s, double lo, double hi, char *err) {
         s->k = malloc((size_t)n * (6 + 2 * nx) * sizeof(double));
         s->wave = calloc((size_t)nx * nl * L, sizeof(double));       /* the dry level: 0 */
         s->Y_rest = malloc(4 * (size_t)L * sizeof(double));
-        s->axis_index = malloc(6 * (size_t)n * sizeof(int));
-        s->axis_weight = malloc(3 * (size_t)n * sizeof(double));
-        if (!s->k || !s->wave || !s->Y_rest || !s->axis_index || !s->axis_weight) {
+        s->axis = malloc((size_t)(n > 0 ? n : 1) * sizeof *s->axis);
+        if (!s->k || !s->wave || !s->Y_rest || !s->axis) {
             cat_fail(err, "out of memory");
             return -1;
         }
@@ -197,47 +157,34 @@ int cat_sea_excitation_tables(CatSea *s, double lo, double hi, char *err) {
     /* excitation_tables: rows (station, level) of Re, Im of f_FK e^{-ikx}, h = f_D e^{-ikx} and
      * (complete) i k m_FK e^{-ikx}; the d = 0 level zero (HullModel._pad) */
     rows = s->wave;
-    {   /* interpolation weights of every component: wavenumber (j0, j1, tk), omega_e of the
-         * radiation coefficients (i0, i1, tw) and the omega of f_D (omega_0 for "zero_speed") */
-        int *ix = s->axis_index;
-        double *tx = s->axis_weight;
-        s->beam_max = 0.0;
-        for (i = 0; i < nx * nd; i++)
-            if (db->waterline_beam[i] > s->beam_max) s->beam_max = db->waterline_beam[i];
-        if (!(s->beam_max > 0)) s->beam_max = 1e-300;
-        for (j = 0; j < n; j++) {
-            double wd = s->p.excitation_form == CAT_EXC_ZERO_SPEED ? sea->frequency[j] : s->we[j];
-            axis_weights(db->wavenumber, nk, s->k[j], &ix[6 * j], &ix[6 * j + 1], &tx[3 * j]);
-            axis_weights(db->omega, no, s->we[j], &ix[6 * j + 2], &ix[6 * j + 3], &tx[3 * j + 1]);
-            axis_weights(db->omega, no, wd, &ix[6 * j + 4], &ix[6 * j + 5], &tx[3 * j + 2]);
-        }
-        for (i = 0; i < nx; i++)               /* row by row: contiguous writes */
-            for (c = 0; c < nd; c++) {
-                int lv = c + pz;
-                double *r = rows + ((size_t)i * nl + lv) * L;
-                size_t q = (size_t)i * nd + c;
-                const double *FK = db->froude_krylov + q * nk;
-                const double *FM = db->froude_krylov_moment + q * nk;
-                for (j = 0; j < n; j++) {
-                    int j0 = ix[6 * j], j1 = ix[6 * j + 1];
-                    double tk = tx[3 * j];
-                    double ph_c = s->Ec[(size_t)i * n + j], ph_s = s->Es[(size_t)i * n + j];
-                    double fk = FK[j0] * (1 - tk) + FK[j1] * tk, fr, fi;
-                    component_diffraction(s, i, c, j, &fr, &fi);
-                    if (lv == 0) fk = fr = fi = 0.0;
-                    r[j] = fk * ph_c;                          /* f_FK e^{-ikx} */
-                    r[n + j] = fk * ph_s;
-                    r[2 * n + j] = fr * ph_c - fi * ph_s;      /* h = f_D e^{-ikx} */
-                    r[3 * n + j] = fr * ph_s + fi * ph_c;
-                    if (complete) {                            /* i k m_FK e^{-ikx} */
-                        double fkm = FM[j0] * (1 - tk) + FM[j1] * tk;
-                        double km = s->k[j] * (lv == 0 ? 0.0 : fkm);
-                        r[4 * n + j] = -(km * ph_s);
-                        r[5 * n + j] = km * ph_c;
-                    }
+    /* every component's point of the axes: omega_e (radiation), the omega of f_D (omega_0 for
+     * "zero_speed") and the wavenumber (section_values.c) */
+    s->beam_max = cat_beam_max(db);
+    for (j = 0; j < n; j++)
+        cat_axis_point(db, s->we[j],
+                       s->p.excitation_form == CAT_EXC_ZERO_SPEED ? sea->frequency[j] : s->we[j],
+                       s->k[j], s->axis + j);
+    for (i = 0; i < nx; i++)                   /* row by row: contiguous writes */
+        for (c = 0; c < nd; c++) {
+            int lv = c + pz;
+            double *r = rows + ((size_t)i * nl + lv) * L;
+            for (j = 0; j < n; j++) {
+                double ph_c = s->Ec[(size_t)i * n + j], ph_s = s->Es[(size_t)i * n + j];
+                double v[NWC], fk, fr, fi;
+                component_values(s, i, c, j, v);
+                fk = v[WR_FK]; fr = v[WR_FDRE]; fi = v[WR_FDIM];
+                if (lv == 0) fk = fr = fi = 0.0;
+                r[j] = fk * ph_c;                          /* f_FK e^{-ikx} */
+                r[n + j] = fk * ph_s;
+                r[2 * n + j] = fr * ph_c - fi * ph_s;      /* h = f_D e^{-ikx} */
+                r[3 * n + j] = fr * ph_s + fi * ph_c;
+                if (complete) {                            /* i k m_FK e^{-ikx} */
+                    double km = s->k[j] * (lv == 0 ? 0.0 : v[WR_FKM]);
+                    r[4 * n + j] = -(km * ph_s);
+                    r[5 * n + j] = km * ph_c;
                 }
             }
-    }
+        }
     {   /* _force_components: the components outside the axes have no force (columns 0) */
         double e_all = 0.0, e_out = 0.0, kept;
         int nb = L / n, b;
