@@ -35,7 +35,8 @@ SPLIT = ("radiation_memory.c", "sea_excitation.c")     # included by the driver
 
 
 def build(native_dir: Path, out: Path) -> Path:
-    src = [str(native_dir / f) for f in native.KERNEL_SOURCES if f not in SPLIT]
+    src = [str(native_dir / f) for f in native.KERNEL_SOURCES
+           if f not in SPLIT and (native_dir / f).exists()]     # an older tree: fewer files
     drv = native_dir.parent / "benchmarks" / "native_step_profile.c"
     subprocess.run(["gcc", "-std=c99", "-D_POSIX_C_SOURCE=199309L", "-O2", "-I",
                     str(native_dir), str(drv), *src, "-o", str(out), "-lm"], check=True)

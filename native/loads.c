@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "model.h"
+#include "section_values.h"
 
 int cat_station_forces_alloc(CatStationForces *f, int n_x) {
     memset(f, 0, sizeof *f);
@@ -176,15 +177,6 @@ void cat_loads_evaluate(const CatLoads *L, const double *f, const double *G, con
     }
 }
 
-/* np.interp(d, grid, row) with d clipped to the grid (HullModel._interp_rows) */
-static double interp_clipped(const double *grid, const double *row, int n, double d) {
-    int j;
-    if (!(d > grid[0])) return row[0];
-    if (d >= grid[n - 1]) return row[n - 1];
-    for (j = 0; j < n - 2 && grid[j + 1] < d; j++) {}
-    return row[j] + (d - grid[j]) / (grid[j + 1] - grid[j]) * (row[j + 1] - row[j]);
-}
-
 /* still_water_density: b (1 + c0 + c1 x), b = n rho g S(d_rest), (c0, c1) such that the whole
  * has the weight's force and moment (trapezoidal rule) */
 static void still_water_density(const CatHull *h, const double *m, double *out) {
@@ -194,8 +186,8 @@ static void still_water_density(const CatHull *h, const double *m, double *out) 
     double rgn = db->rho * db->g * db->n_hulls, j00 = 0, j01 = 0, j11 = 0, r0 = 0, r1 = 0, det;
     double c0, c1;
     for (i = 0; i < n; i++) {
-        double b = rgn * interp_clipped(h->fine, h->S_fine + (size_t)i * h->n_fine, h->n_fine,
-                                        h->d_rest[i]);
+        double b = rgn * cat_interp_clipped(h->fine, h->S_fine + (size_t)i * h->n_fine,
+                                            h->n_fine, h->d_rest[i]);
         double r = m[i] * db->g - b;
         out[i] = b;
         j00 += w[i] * b; j01 += w[i] * (b * x[i]); j11 += w[i] * (b * x[i] * x[i]);
