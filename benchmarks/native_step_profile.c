@@ -20,6 +20,20 @@
 #include "../native/radiation_memory.c"
 #include "../native/sea_excitation.c"
 
+#ifdef CAT_STATE_LAYOUT              /* issue 19: the kernel's part of the state (model.h) */
+#define KS_time ks.time
+#define KS_y ks.y
+#define KS_wave_amplitude ks.wave_amplitude
+#define KS_wave_frequency ks.wave_frequency
+#define KS_forward_speed ks.forward_speed
+#else                                /* an older kernel (--old) */
+#define KS_time time
+#define KS_y y
+#define KS_wave_amplitude wave_amplitude
+#define KS_wave_frequency wave_frequency
+#define KS_forward_speed forward_speed
+#endif
+
 static double now(void) {
     struct timespec ts;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -94,7 +108,7 @@ static void profile_sea(const char *name, const CatDatabase *db, int mode, int r
     if (cat_sea_init(&s, db, &q, err)) { printf("ERROR %s\n", err); exit(1); }
     nx = s.hull.n_x;
     ns = s.ns;
-    while (s.st.time < PERIODS * q.peak_period)        /* t ~ PERIODS Tp: past the ramp */
+    while (s.st.KS_time < PERIODS * q.peak_period)        /* t ~ PERIODS Tp: past the ramp */
         if (cat_sea_step(&s, dt, err)) { printf("ERROR %s\n", err); exit(1); }
     st = malloc(cat_sea_state_size(&s));
     cat_sea_get_state(&s, st);
@@ -112,8 +126,8 @@ static void profile_sea(const char *name, const CatDatabase *db, int mode, int r
     }
     total = median(v, RUNS);
     printf("%s step 1 %.4f\n", name, total);
-    t = s.st.time;
-    y[0] = s.st.y[0]; y[1] = s.st.y[1]; y[2] = s.st.y[2]; y[3] = s.st.y[3];
+    t = s.st.KS_time;
+    y[0] = s.st.KS_y[0]; y[1] = s.st.KS_y[1]; y[2] = s.st.KS_y[2]; y[3] = s.st.KS_y[3];
     /* per RK4 sub-step: the time vectors at t + h/2 (stages 2, 3) and t + h (stage 4); stage 1 at
      * t reuses the previous sub-step's (cached; computed again only after a state restore) */
 #ifdef CAT_SEA_PHASE_ROTATION     /* issue 21: t + h/2 rotated from the exact vectors at t */
@@ -166,7 +180,7 @@ static void profile_sea(const char *name, const CatDatabase *db, int mode, int r
         printf("%s memory_readout 4 %.4f\n", name, median(vr, RUNS));
         parts += median(vr, RUNS);
     }
-#ifdef CAT_SEA_STATE_LAYOUT      /* issue 21: the states per pole and signal (2 P) */
+#if defined(CAT_SEA_STATE_LAYOUT) || defined(CAT_STATE_LAYOUT)   /* issue 21: per pole, signal */
     PART("memory_etd", nsub, {
         double *N = s.Nst;                       /* the forcing rhs wrote */
         etd_stage(ns, N, s.Xre, s.Xim, s.etd, s.Tre, s.Tim);
@@ -206,9 +220,9 @@ static void profile_frequency(const char *name, const CatDatabase *db, int mode,
     double v[64], t, we = 6.5 + 6.5 * 6.5 * U / 9.81, dt10 = 10 * 0.01 * 2 * M_PI / we * (1 - 1e-6);
     int r, k;
     p.mode = mode;
-    p.wave_amplitude = 0.03;
-    p.wave_frequency = 6.5;
-    p.forward_speed = U;
+    p.KS_wave_amplitude = 0.03;
+    p.KS_wave_frequency = 6.5;
+    p.KS_forward_speed = U;
     p.ramp_periods = 2.0;
     p.max_step_fraction = 0.01;
     p.validity = CAT_VALIDITY_WARN;

@@ -63,7 +63,7 @@ SOURCES_BUILD_NOTE = """Rebuild the binary of this FMU from these sources (C99, 
   cc -std=c99 -O2 -shared -fPIC -I. -Ifmi2 fmi2/fmi2Functions.c catamaran_fmu.c fmu_state.c \\
      simulator.c radiation_frequency.c radiation_memory.c sea_state.c sea_excitation.c \\
      model.c validity.c viscous.c physical_range.c step_rule.c wave_table.c pytext.c pcg64.c \\
-     loads.c -o CatamaranMotionsNative.so -lm
+     loads.c section_values.c -o CatamaranMotionsNative.so -lm
 
 variables.h is generated from the FMU's variable table; docs/native_fmu.md of the
 catamaran-motions project describes the kernel and the resource layout.

@@ -33,7 +33,7 @@ SOURCES_BUILD_NOTE = """Rebuild the binary of this FMU from these sources (C99, 
   cc -std=c99 -O2 -shared -fPIC -I. -Ifmi3 fmi3/fmi3Functions.c catamaran_fmu.c fmu_state.c \\
      simulator.c radiation_frequency.c radiation_memory.c sea_state.c sea_excitation.c \\
      model.c validity.c viscous.c physical_range.c step_rule.c wave_table.c pytext.c pcg64.c \\
-     loads.c -o CatamaranMotionsNative3.so -lm
+     loads.c section_values.c -o CatamaranMotionsNative3.so -lm
 
 fmi3/fmi3*.h are the FMI 3.0 headers (Modelica Association Project "FMI", 2-clause BSD licence,
 text inside), vendored from github.com/modelica/Reference-FMUs include/.  variables.h is

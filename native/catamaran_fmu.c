@@ -16,6 +16,7 @@
 #include "physical_range.h"
 #include "pytext.h"
 #include "sea.h"
+#include "simulator.h"
 #include "variables.h"
 
 const char *const MODEL_GUID = VARIABLES_GUID;
@@ -226,9 +227,9 @@ static void copy_outputs(Model *m, const double out[N_OUTPUTS]) {   /* _copy_out
 static void sim_params(const Model *m, CatSimState *p) {
     const double *v = m->s.val;
     memset(p, 0, sizeof *p);
-    p->wave_amplitude = v[VR_wave_amplitude];
-    p->wave_frequency = v[VR_wave_frequency];
-    p->forward_speed = v[VR_forward_speed];
+    p->ks.wave_amplitude = v[VR_wave_amplitude];
+    p->ks.wave_frequency = v[VR_wave_frequency];
+    p->ks.forward_speed = v[VR_forward_speed];
     p->mode = strcmp(VARS[VR_mode].choices[(int)v[VR_mode]], "linear") == 0
               ? CAT_LINEAR : CAT_QUASI_NONLINEAR;
     p->radiation_form = CAT_STABILISED;
@@ -318,8 +319,8 @@ static int any_non_finite(Model *m, char *names, size_t n) {   /* _non_finite_ou
  * communication point); 0, or -1 with the message */
 static int kernel_outputs(Model *m, double out[N_OUTPUTS], char *err) {
     const double *acc = out + O_HEAVE_ACCELERATION;     /* (xi3'', xi5'') */
-    double ext3 = m->memory ? m->sea.st.ext3 : m->sim.st.ext3;
-    double ext5 = m->memory ? m->sea.st.ext5 : m->sim.st.ext5;
+    double ext3 = m->memory ? m->sea.st.ks.ext3 : m->sim.st.ks.ext3;
+    double ext5 = m->memory ? m->sea.st.ks.ext5 : m->sim.st.ks.ext5;
     if (m->memory) cat_sea_outputs(&m->sea, out);
     else if (cat_sim_outputs(&m->sim, out, err) != 0) return -1;
     if (m->loads.have_loads && m->loads.enabled
@@ -373,8 +374,8 @@ static int model_initialize(Model *m, char *err) {
                     "lies outside the database range: the waves carry it, the exciting forces "
                     "leave it out (output dropped_wave_energy_fraction)",
                     choice(m, VR_sea_state), 100 * m->sea.dropped);
-        m->sea.st.ext3 = m->s.val[VR_heave_force_external];
-        m->sea.st.ext5 = m->s.val[VR_pitch_moment_external];
+        m->sea.st.ks.ext3 = m->s.val[VR_heave_force_external];
+        m->sea.st.ks.ext5 = m->s.val[VR_pitch_moment_external];
         if (loads_init(m, e2) != 0 || kernel_outputs(m, out, e2) != 0) {
             snprintf(err, CAT_ERRLEN, "ModelError: %s", e2);
             return -1;
@@ -388,8 +389,8 @@ static int model_initialize(Model *m, char *err) {
         return -1;
     }
     m->s.model_built = 1;
-    m->sim.st.ext3 = m->s.val[VR_heave_force_external];
-    m->sim.st.ext5 = m->s.val[VR_pitch_moment_external];
+    m->sim.st.ks.ext3 = m->s.val[VR_heave_force_external];
+    m->sim.st.ks.ext5 = m->s.val[VR_pitch_moment_external];
     if (loads_init(m, e2) != 0 || kernel_outputs(m, out, e2) != 0) {
         snprintf(err, CAT_ERRLEN, "ValueError: %s", e2);
         return -1;
@@ -552,10 +553,10 @@ static void sea_do_step(Model *m, double t, double dt, const double *saved_out) 
     CatSea *sea = &m->sea;
     size_t size = cat_sea_state_size(sea);
     cat_sea_get_state(sea, sea->snapshot);
-    if ((U != sea->st.forward_speed && (cat_sea_set_forward_speed(sea, U, m->err) != 0
+    if ((U != sea->st.ks.forward_speed && (cat_sea_set_forward_speed(sea, U, m->err) != 0
                                         || cat_sea_static_problem(sea, m->err, CAT_ERRLEN)))
-        || (sea->st.ext3 = m->s.val[VR_heave_force_external],
-            sea->st.ext5 = m->s.val[VR_pitch_moment_external],
+        || (sea->st.ks.ext3 = m->s.val[VR_heave_force_external],
+            sea->st.ks.ext5 = m->s.val[VR_pitch_moment_external],
             cat_sea_step(sea, dt, m->err) != 0)) {
         memcpy(m->s.val, saved_out, N_VARS * sizeof(double));
         cat_sea_set_state(sea, sea->snapshot, size, e2);
@@ -626,9 +627,9 @@ void model_do_step(void *model, double t, double dt) {
     if (m->memory) { sea_do_step(m, t, dt, saved_out); return; }
     snapshot = m->sim.st;
     U = m->s.val[VR_forward_speed];
-    if ((U != m->sim.st.forward_speed && cat_sim_set_forward_speed(&m->sim, U, m->err) != 0)
-        || (m->sim.st.ext3 = m->s.val[VR_heave_force_external],
-            m->sim.st.ext5 = m->s.val[VR_pitch_moment_external],
+    if ((U != m->sim.st.ks.forward_speed && cat_sim_set_forward_speed(&m->sim, U, m->err) != 0)
+        || (m->sim.st.ks.ext3 = m->s.val[VR_heave_force_external],
+            m->sim.st.ks.ext5 = m->s.val[VR_pitch_moment_external],
             cat_sim_step(&m->sim, dt, m->err) != 0)
         || kernel_outputs(m, out, m->err) != 0) {
         char e2[CAT_ERRLEN];
@@ -807,8 +808,8 @@ static void set_values(Model *m, const char *fn, const fmi2ValueReference vr[], 
             for (vr2 = 0; vr2 < N_VARS; vr2++)
                 if (VARS[vr2].causality == C_PARAMETER) m->s.val[vr2] = previous[vr2];
             if (m->memory) cat_sea_set_wave(&m->sea, m->s.val[VR_wave_amplitude],
-                                            m->sea.st.wave_frequency, m->err);
-            else m->sim.st.wave_amplitude = m->s.val[VR_wave_amplitude];
+                                            m->sea.st.ks.wave_frequency, m->err);
+            else m->sim.st.ks.wave_amplitude = m->s.val[VR_wave_amplitude];
             fail(m, "%s: ValueError: %s", fn, m->err);
         }
     }
@@ -918,7 +919,6 @@ static int check_stored_values(const Model *m, const double *val, char *why, siz
  * finite */
 static int check_stored_sim(Model *m, const CatSimState *st, char *why, size_t n) {
     CatSimState p;
-    int i;
     char r[40];
     sim_params(m, &p);                /* m->s.val holds the stored values here */
 #define SAME(field) if (st->field != p.field) { \
@@ -927,29 +927,21 @@ static int check_stored_sim(Model *m, const CatSimState *st, char *why, size_t n
     SAME(mode) SAME(radiation_form) SAME(start_from_linear) SAME(froude_krylov_form)
     SAME(excitation_form) SAME(hull_interaction) SAME(radiation_speed_terms)
     SAME(viscous_damping) SAME(viscous_damping_factor) SAME(ramp_periods) SAME(sinkage)
-    SAME(trim) SAME(max_step_fraction) SAME(point_x) SAME(validity) SAME(wave_amplitude)
-    SAME(wave_frequency)
+    SAME(trim) SAME(max_step_fraction) SAME(point_x) SAME(validity)
 #undef SAME
-    {
-        const double dyn[] = {st->forward_speed, st->time, st->phase, st->y[0], st->y[1],
-                              st->y[2], st->y[3], st->ext3, st->ext5, st->ramp_duration};
-        for (i = 0; i < (int)(sizeof dyn / sizeof dyn[0]); i++)
-            if (!isfinite(dyn[i])) {
-                snprintf(why, n, "stored simulator state has a value that is not finite (%s)",
-                         R(dyn[i], r));
-                return 1;
-            }
-    }
-    if (st->time < 0 || st->ramp_duration < 0 || st->clamp_events < 0) {
-        snprintf(why, n, "stored simulator state has a negative time, ramp or count");
+    if (st->ks.wave_amplitude != p.ks.wave_amplitude
+        || st->ks.wave_frequency != p.ks.wave_frequency) {
+        snprintf(why, n, "stored simulator state disagrees with the stored parameters (%s)",
+                 st->ks.wave_amplitude != p.ks.wave_amplitude ? "wave_amplitude"
+                                                               : "wave_frequency");
         return 1;
     }
-    for (i = 0; i < N_VC; i++)
-        if (bad_flag(st->validity_active[i]) || !isfinite(st->validity_last[i])) {
-            snprintf(why, n, "stored validity episode %d is invalid", i);
-            return 1;
-        }
-    return 0;
+    if (!isfinite(st->phase)) {
+        snprintf(why, n, "stored simulator state has a value that is not finite (%s)",
+                 R(st->phase, r));
+        return 1;
+    }
+    return cat_kernel_state_problem(&st->ks, "simulator", why, n);    /* simulator.c */
 }
 
 /* the stored SeaSimulator state (radiation_model = 'memory'): sizes and finiteness */
@@ -962,12 +954,7 @@ static int check_stored_sea(const unsigned char *b, size_t bytes, char *why, siz
         return 1;
     }
     memcpy(&st, b, sizeof st);
-    if (st.layout != CAT_SEA_STATE_LAYOUT) {
-        snprintf(why, n, "stored sea simulator state has its memory states in layout %d, not "
-                 "layout %d of this FMU (states per pole and input signal): a state of another "
-                 "build", st.layout, CAT_SEA_STATE_LAYOUT);
-        return 1;
-    }
+    if (cat_kernel_state_problem(&st.ks, "sea simulator", why, n)) return 1;   /* simulator.c */
     if (st.n_components < 1 || st.n_memory < 0 || st.n_components > 1000000
         || st.n_memory > 1000000
         || bytes != sizeof st + (size_t)(st.n_components + 2 * st.n_memory) * sizeof(double)) {
@@ -976,25 +963,10 @@ static int check_stored_sea(const unsigned char *b, size_t bytes, char *why, siz
                  (unsigned long)bytes);
         return 1;
     }
-    {
-        const double dyn[] = {st.time, st.t_ref, st.y[0], st.y[1], st.y[2], st.y[3], st.ext3,
-                              st.ext5, st.ramp_duration, st.forward_speed, st.wave_amplitude,
-                              st.wave_frequency};
-        for (i = 0; i < sizeof dyn / sizeof dyn[0]; i++)
-            if (!isfinite(dyn[i])) {
-                snprintf(why, n, "stored sea simulator state has a value that is not finite");
-                return 1;
-            }
-    }
-    if (st.clamp_events < 0 || st.ramp_duration < 0 || st.forward_speed < 0) {
-        snprintf(why, n, "stored sea simulator state has a negative speed, ramp or count");
+    if (!isfinite(st.t_ref)) {
+        snprintf(why, n, "stored sea simulator state has a value that is not finite (t_ref)");
         return 1;
     }
-    for (i = 0; i < N_VC; i++)
-        if (bad_flag(st.validity_active[i]) || !isfinite(st.validity_last[i])) {
-            snprintf(why, n, "stored validity episode %lu is invalid", (unsigned long)i);
-            return 1;
-        }
     count = (size_t)(st.n_components + 2 * st.n_memory);
     for (i = 0; i < count; i++) {
         double x;
@@ -1076,12 +1048,12 @@ int model_state_check(void *model, const void *buffer, size_t size, char *why, s
     }
     memcpy(m->s.val, current, sizeof current);
     if (!bad && s->initialized) {                  /* the kernel's time since the start */
-        double kernel = s->sim_valid ? s->sim.time : 0.0, elapsed = s->time - s->start_time;
+        double kernel = s->sim_valid ? s->sim.ks.time : 0.0, elapsed = s->time - s->start_time;
         char c[40];
         if (!s->sim_valid) {
             CatSeaState st;
             memcpy(&st, (const unsigned char *)buffer + sizeof(Saved), sizeof st);
-            kernel = st.time;
+            kernel = st.ks.time;
         }
         if (!(fabs(kernel - elapsed) <= 1e-6 * fmax(1.0, fmax(fabs(elapsed), fabs(kernel))))) {
             snprintf(why, n, "stored model time %s s is not finite or disagrees with the "

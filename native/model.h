@@ -155,19 +155,30 @@ enum { CAT_VALIDITY_WARN = 0, CAT_VALIDITY_ERROR = 1, CAT_VALIDITY_IGNORE = 2 };
 enum { VC_DATABASE, VC_DECK, VC_PITCH, VC_STEEPNESS, VC_WETDECK, N_VC };
 #define CAT_VALIDITY_MSGLEN 512
 
+/* the kernel's part of the state of either radiation strategy, written once (issue 19): the
+ * motion, the time, the host's inputs held over a step, the wave and speed they were prepared
+ * for, the validity episodes; each strategy's state adds its own after it (the frequency one
+ * its parameters and the wave phase, the memory one the phases and memory states, sea.h) */
+#define CAT_STATE_LAYOUT 3      /* 3: this kernel part (issue 19); 2, 1: the memory states only */
+typedef struct {
+    int layout;                          /* CAT_STATE_LAYOUT */
+    double time, y[4], ext3, ext5, ramp_duration;
+    double forward_speed, wave_amplitude, wave_frequency;
+    long clamp_events;
+    int validity_active[N_VC];           /* ValidityMonitor.active: condition -> last time */
+    double validity_last[N_VC];
+} CatKernelState;
+
 /* everything that evolves in time or is set by the host: plain data (FMU state) */
 typedef struct {
-    double wave_amplitude, wave_frequency, forward_speed;
+    CatKernelState ks;
     int mode, radiation_form, start_from_linear, froude_krylov_form, excitation_form;
     int hull_interaction, radiation_speed_terms;
     int viscous_damping;                 /* 0 off, 1 on */
     double viscous_damping_factor;
     double ramp_periods, sinkage, trim, max_step_fraction, point_x;
-    double time, phase, y[4], ext3, ext5, ramp_duration;
-    long clamp_events;
+    double phase;                        /* the regular wave's phase */
     int validity;                        /* CAT_VALIDITY_* */
-    int validity_active[N_VC];           /* ValidityMonitor.active: condition -> last time */
-    double validity_last[N_VC];
 } CatSimState;
 
 typedef struct {

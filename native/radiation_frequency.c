@@ -37,14 +37,14 @@ static void radiation_inertia_split(double M, double I55, double A33, double A35
  * Simulator (model.py Simulator)
  * ---------------------------------------------------------------------------------------- */
 static int sim_prepare(CatSimulator *s, char *err) {              /* Simulator._prepare */
-    if (cat_prepare(&s->hull, s->st.wave_frequency, s->st.forward_speed, &s->tab, err) != 0)
+    if (cat_prepare(&s->hull, s->st.ks.wave_frequency, s->st.ks.forward_speed, &s->tab, err) != 0)
         return -1;
     s->omega_e = s->tab.omega_e;
     s->k = s->tab.k;
     s->encounter_period = 2.0 * M_PI / s->tab.omega_e;
-    if (s->st.ramp_duration < 0.0)    /* fixed by the first preparation (encounter period) */
-        s->st.ramp_duration = s->st.ramp_periods * s->encounter_period;
-    s->ramp_end = s->st.start_from_linear ? 0.0 : s->st.ramp_duration;
+    if (s->st.ks.ramp_duration < 0.0)    /* fixed by the first preparation (encounter period) */
+        s->st.ks.ramp_duration = s->st.ramp_periods * s->encounter_period;
+    s->ramp_end = s->st.start_from_linear ? 0.0 : s->st.ks.ramp_duration;
     cat_viscous_prepare(s);          /* hook: viscous cross-flow drag (default off) */
     {   /* the sectional values at rest (the loads: cat_sim_station_forces) */
         double yl[NY];
@@ -129,10 +129,10 @@ static void init_from_linear(CatSimulator *s) {                 /* Simulator._in
     int j;
     linear_response(s, Hr, Hi);
     for (j = 0; j < 2; j++) {
-        double hr = Hr[j] * s->st.wave_amplitude, hi = Hi[j] * s->st.wave_amplitude;
+        double hr = Hr[j] * s->st.ks.wave_amplitude, hi = Hi[j] * s->st.ks.wave_amplitude;
         double pr = hr * er - hi * ei, pi = hr * ei + hi * er;     /* H e */
-        s->st.y[j] = pr;
-        s->st.y[2 + j] = w * pi;                                  /* Re(-i w H e) */
+        s->st.ks.y[j] = pr;
+        s->st.ks.y[2 + j] = w * pi;                                  /* Re(-i w H e) */
     }
 }
 
@@ -145,13 +145,14 @@ void cat_sim_free(CatSimulator *s) {
 int cat_sim_init(CatSimulator *s, const CatDatabase *db, const CatSimState *params, char *err) {
     memset(s, 0, sizeof *s);
     s->st = *params;
-    s->st.time = 0.0; s->st.phase = 0.0;
-    s->st.y[0] = s->st.y[1] = s->st.y[2] = s->st.y[3] = 0.0;
-    s->st.ext3 = s->st.ext5 = 0.0;
-    s->st.clamp_events = 0;
-    s->st.ramp_duration = -1.0;
-    memset(s->st.validity_active, 0, sizeof s->st.validity_active);   /* no episode yet */
-    memset(s->st.validity_last, 0, sizeof s->st.validity_last);
+    s->st.ks.layout = CAT_STATE_LAYOUT;
+    s->st.ks.time = 0.0; s->st.phase = 0.0;
+    s->st.ks.y[0] = s->st.ks.y[1] = s->st.ks.y[2] = s->st.ks.y[3] = 0.0;
+    s->st.ks.ext3 = s->st.ks.ext5 = 0.0;
+    s->st.ks.clamp_events = 0;
+    s->st.ks.ramp_duration = -1.0;
+    memset(s->st.ks.validity_active, 0, sizeof s->st.ks.validity_active);   /* no episode yet */
+    memset(s->st.ks.validity_last, 0, sizeof s->st.ks.validity_last);
     if (sim_hull(s, db, err) != 0 || sim_prepare(s, err) != 0) { cat_sim_free(s); return -1; }
     if (s->st.start_from_linear) init_from_linear(s);
     return 0;
@@ -163,49 +164,49 @@ int cat_sim_set_state(CatSimulator *s, const CatDatabase *db, const CatSimState 
                    || st->excitation_form != s->st.excitation_form
                    || st->hull_interaction != s->st.hull_interaction
                    || st->radiation_speed_terms != s->st.radiation_speed_terms;
-    int new_tab = new_hull || st->wave_frequency != s->tab.wave_frequency
-                  || st->forward_speed != s->tab.forward_speed
+    int new_tab = new_hull || st->ks.wave_frequency != s->tab.wave_frequency
+                  || st->ks.forward_speed != s->tab.forward_speed
                   || st->viscous_damping != s->st.viscous_damping
                   || st->viscous_damping_factor != s->st.viscous_damping_factor
-                  || (st->viscous_damping && st->wave_amplitude != s->st.wave_amplitude);
+                  || (st->viscous_damping && st->ks.wave_amplitude != s->st.ks.wave_amplitude);
     CatSimState old = s->st;
     s->st = *st;
     if (new_hull && sim_hull(s, db, err) != 0) { s->st = old; return -1; }
     if (new_tab) {
         if (sim_prepare(s, err) != 0) { s->st = old; return -1; }
     } else {
-        s->ramp_end = s->st.start_from_linear ? 0.0 : s->st.ramp_duration;
+        s->ramp_end = s->st.start_from_linear ? 0.0 : s->st.ks.ramp_duration;
     }
     return 0;
 }
 
 int cat_sim_set_forward_speed(CatSimulator *s, double U, char *err) {
-    if (cat_check_frequency_and_speed(&s->hull, s->st.wave_frequency, U, err) != 0) return -1;
-    if (U != s->st.forward_speed) {
-        double old = s->st.forward_speed;
-        s->st.forward_speed = U;
-        if (sim_prepare(s, err) != 0) { s->st.forward_speed = old; return -1; }
+    if (cat_check_frequency_and_speed(&s->hull, s->st.ks.wave_frequency, U, err) != 0) return -1;
+    if (U != s->st.ks.forward_speed) {
+        double old = s->st.ks.forward_speed;
+        s->st.ks.forward_speed = U;
+        if (sim_prepare(s, err) != 0) { s->st.ks.forward_speed = old; return -1; }
     }
     return 0;
 }
 
 int cat_sim_set_wave(CatSimulator *s, double amplitude, double frequency, char *err) {
-    if (amplitude != s->st.wave_amplitude) {
-        s->st.wave_amplitude = amplitude;
+    if (amplitude != s->st.ks.wave_amplitude) {
+        s->st.ks.wave_amplitude = amplitude;
         if (s->visc_linear) cat_viscous_prepare(s);     /* Lorentz depends on zeta0 */
     }
-    if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.forward_speed, err) != 0)
+    if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.ks.forward_speed, err) != 0)
         return -1;
-    if (frequency != s->st.wave_frequency) {
-        double old = s->st.wave_frequency;
-        s->st.wave_frequency = frequency;
-        if (sim_prepare(s, err) != 0) { s->st.wave_frequency = old; return -1; }
+    if (frequency != s->st.ks.wave_frequency) {
+        double old = s->st.ks.wave_frequency;
+        s->st.ks.wave_frequency = frequency;
+        if (sim_prepare(s, err) != 0) { s->st.ks.wave_frequency = old; return -1; }
     }
     return 0;
 }
 
 static double sim_ramp(const CatSimulator *s, double t) {         /* R(t) of eq. (27) */
-    return s->st.start_from_linear ? 1.0 : cat_ramp(t, s->st.ramp_duration);
+    return s->st.start_from_linear ? 1.0 : cat_ramp(t, s->st.ks.ramp_duration);
 }
 
 /* accelerations of eq. (1) at time t, wave phase theta (Simulator._rhs); f: the force terms */
@@ -218,8 +219,8 @@ static int rhs(CatSimulator *s, double t, double theta, const double *y, double 
     double A33_0, A35_0, A55_0;
     /* a non-finite stage (a diverging step) is not refused here: cat_lookup sends a NaN draught
      * to the bottom row and physical_range.c reports the sub-step's end, as in Python */
-    if (t >= s->ramp_end) zr = s->st.wave_amplitude;
-    else zr = s->st.wave_amplitude * sim_ramp(s, t);
+    if (t >= s->ramp_end) zr = s->st.ks.wave_amplitude;
+    else zr = s->st.ks.wave_amplitude * sim_ramp(s, t);
     a = zr * cos(theta);
     b = zr * sin(theta);
     if (s->st.mode == CAT_LINEAR) {
@@ -246,7 +247,7 @@ static int rhs(CatSimulator *s, double t, double theta, const double *y, double 
         cat_hydrostatic_force(NULL, yl, s->tab.y_rest[Y_H3], s->tab.y_rest[Y_H5], y3, y5, &h3,
                               &h5);                                  /* eqs. (21)-(23) */
         ncl = yl[Y_NCLAMP]; ncs = yl[Y_NCLAMP_STATIC];
-        if (ncl != 0.0) s->st.clamp_events += (long)floor(ncl + 0.5);
+        if (ncl != 0.0) s->st.ks.clamp_events += (long)floor(ncl + 0.5);
     }
     fk3 = f3c * a + f3s * b;                                          /* eqs. (14)-(20) */
     fk5 = f5c * a + f5s * b;
@@ -265,8 +266,8 @@ static int rhs(CatSimulator *s, double t, double theta, const double *y, double 
     }
     if (s->st.viscous_damping)      /* hook: viscous cross-flow drag (viscous.c) */
         cat_viscous_force(s, y5, v3, v5, a, b, &fv3, &fv5);
-    r3 = fk3 + fd3 + h3 + s->st.ext3 - B33 * v3 - B35 * v5 + k3 + fv3;  /* eq. (1) */
-    r5 = fk5 + fd5 + h5 + s->st.ext5 - B53 * v3 - B55 * v5 + k5 + fv5;
+    r3 = fk3 + fd3 + h3 + s->st.ks.ext3 - B33 * v3 - B35 * v5 + k3 + fv3;  /* eq. (1) */
+    r5 = fk5 + fd5 + h5 + s->st.ks.ext5 - B53 * v3 - B55 * v5 + k5 + fv5;
     if (cat_accelerations(m, r3, r5, &acc[0], &acc[1], &det)) {
         cat_fail(err, "singular or non-positive mass matrix at t = %.6g s (det = %.6g); "
                  "radiation_form = '%s'", t, det,
@@ -280,7 +281,7 @@ static int rhs(CatSimulator *s, double t, double theta, const double *y, double 
         f->rad3 = -((m[0] - M) * acc[0] + m[1] * acc[1] + B33 * v3 + B35 * v5) + k3;
         f->rad5 = -(m[2] * acc[0] + (m[3] - I55) * acc[1] + B53 * v3 + B55 * v5) + k5;
         f->ncl = floor(ncl + 0.5); f->ncs = floor(ncs + 0.5);
-        f->ramp = s->st.wave_amplitude > 0 ? zr / s->st.wave_amplitude : sim_ramp(s, t);
+        f->ramp = s->st.ks.wave_amplitude > 0 ? zr / s->st.ks.wave_amplitude : sim_ramp(s, t);
     }
     return 0;
 }
@@ -298,7 +299,7 @@ static int stage(void *ctx, int k, int i, double h, double t, const double y[4],
 static void validity_wave(void *ctx, double t, double dt, CatValidityWave *w,
                           char steep[CAT_VALIDITY_MSGLEN]) {
     CatSimulator *s = ctx;
-    double amp = s->st.wave_amplitude;
+    double amp = s->st.ks.wave_amplitude;
     w->hull = &s->hull;
     w->zr = amp * sim_ramp(s, t);
     w->zeta = NULL;
@@ -322,11 +323,11 @@ static const CatStrategy FREQUENCY = {NULL, stage, NULL, NULL, validity_wave, co
 
 /* Simulator.step: the kernel's RK4 (simulator.c) on this strategy */
 int cat_sim_step(CatSimulator *s, double dt, char *err) {
-    const CatStep p = {&s->hull, 0, NULL, s->st.ext3, s->st.ext5, s->st.forward_speed,
+    const CatStep p = {&s->hull, 0, NULL, s->st.ks.ext3, s->st.ks.ext5, s->st.ks.forward_speed,
                        s->st.max_step_fraction, s->st.max_step_fraction * s->encounter_period,
-                       s->st.wave_amplitude, s->st.validity, s->st.validity_active,
-                       s->st.validity_last, s->validity_messages, &s->n_validity_messages};
-    return cat_step(&FREQUENCY, s, &p, s->st.y, &s->st.time, dt, err);
+                       s->st.ks.wave_amplitude, s->st.validity, s->st.ks.validity_active,
+                       s->st.ks.validity_last, s->validity_messages, &s->n_validity_messages};
+    return cat_step(&FREQUENCY, s, &p, s->st.ks.y, &s->st.ks.time, dt, err);
 }
 
 /* named outputs at the current state (Simulator.outputs) */
@@ -334,15 +335,15 @@ int cat_sim_outputs(CatSimulator *s, double o[N_OUTPUTS], char *err) {
     double acc[2], zr;
     CatForces f;
     CatWaveOutputs w;
-    if (rhs(s, s->st.time, s->st.phase, s->st.y, acc, &f, err)) return -1;
-    zr = s->st.wave_amplitude * sim_ramp(s, s->st.time);
+    if (rhs(s, s->st.ks.time, s->st.phase, s->st.ks.y, acc, &f, err)) return -1;
+    zr = s->st.ks.wave_amplitude * sim_ramp(s, s->st.ks.time);
     w.zeta_cg = zr * cos(s->st.phase);
     w.zeta_bow = zr * cos(s->st.phase + s->k * s->hull.x_bow);
     w.zeta_point = zr * cos(s->st.phase + s->k * s->st.point_x);
     w.omega_e = s->omega_e;
     w.k = s->k;
     w.dropped = 0.0;                     /* one regular wave: nothing dropped */
-    cat_outputs(o, s->st.time, s->st.y, &f, s->st.ext3, s->st.ext5, s->hull.x_bow,
+    cat_outputs(o, s->st.ks.time, s->st.ks.y, &f, s->st.ks.ext3, s->st.ks.ext5, s->hull.x_bow,
                 s->st.point_x, &w);
     return 0;
 }
@@ -351,13 +352,13 @@ int cat_sim_outputs(CatSimulator *s, double o[N_OUTPUTS], char *err) {
  * CAT_NSV]; linear mode: at rest, where the linear model's coefficients are) and the wave's
  * a = R zeta0 cos(theta), b = R zeta0 sin(theta) that multiply the exciting-force values */
 void cat_sim_station_values(CatSimulator *s, double *station, double *a, double *b) {
-    double zr = s->st.wave_amplitude * sim_ramp(s, s->st.time), yl[NY];
+    double zr = s->st.ks.wave_amplitude * sim_ramp(s, s->st.ks.time), yl[NY];
     *a = zr * cos(s->st.phase);
     *b = zr * sin(s->st.phase);
     if (s->st.mode == CAT_LINEAR)
         cat_lookup_stations(&s->hull, &s->tab, 0.0, 0.0, 0.0, 0.0, yl, station);
     else
-        cat_lookup_stations(&s->hull, &s->tab, s->st.y[0], s->st.y[1], *a, *b, yl, station);
+        cat_lookup_stations(&s->hull, &s->tab, s->st.ks.y[0], s->st.ks.y[1], *a, *b, yl, station);
 }
 
 /* Simulator.station_forces (fmu_src/model.py, docs/loads.md s. 6): every part's per-station
@@ -379,14 +380,15 @@ int cat_sim_station_forces(CatSimulator *s, const double *accelerations, CatStat
                            char *err) {
     const CatHull *h = &s->hull;
     const CatDatabase *db = h->db;
-    const double *x = h->x, *y = s->st.y;
+    const double *x = h->x, *y = s->st.ks.y;
     int nx = h->n_x, i, linear = s->st.mode == CAT_LINEAR;
     int gb = h->radiation_speed_terms == CAT_RS_GERRITSMA_BEUKELMAN;
     double y3 = y[0], y5 = y[1], v3 = y[2], v5 = y[3], acc[2], a, b, yl[NY], *sv, *s0;
-    double U = s->st.forward_speed, w = s->omega_e, w2 = w * w, k = s->k, th = s->st.phase;
+    double U = s->st.ks.forward_speed, w = s->omega_e, w2 = w * w, k = s->k, th = s->st.phase;
     double rgn = db->rho * db->g * db->n_hulls, zg = db->vcg, zr, A[7], c3 = 0.0, c5 = 0.0;
     double cth, sth;
-    double dscale = h->excitation_form == CAT_EXC_WAVE_FREQUENCY ? s->st.wave_frequency / w : 1.0;
+    double dscale = h->excitation_form == CAT_EXC_WAVE_FREQUENCY ? s->st.ks.wave_frequency / w
+                                                                 : 1.0;
     CatForces d;
     if (f->n_x != nx) {
         cat_fail(err, "station forces of %d stations, the hull has %d", f->n_x, nx);
@@ -396,16 +398,16 @@ int cat_sim_station_forces(CatSimulator *s, const double *accelerations, CatStat
         acc[0] = accelerations[0];
         acc[1] = accelerations[1];
     } else {  /* the accelerations at the state (the outputs' rhs; its clamp count not again) */
-        long events = s->st.clamp_events;
-        int r = rhs(s, s->st.time, th, y, acc, &d, err);
-        s->st.clamp_events = events;
+        long events = s->st.ks.clamp_events;
+        int r = rhs(s, s->st.ks.time, th, y, acc, &d, err);
+        s->st.ks.clamp_events = events;
         if (r) return -1;
     }
     f->a3 = acc[0];
     f->a5 = acc[1];
     sv = s->out_station;     /* QNL: filled by the outputs' lookup, or by the one below */
     s0 = s->rest_station;                              /* at rest (sim_prepare) */
-    zr = s->st.wave_amplitude * sim_ramp(s, s->st.time);
+    zr = s->st.ks.wave_amplitude * sim_ramp(s, s->st.ks.time);
     a = zr * cos(th);
     b = zr * sin(th);
     cth = cos(th);

@@ -160,7 +160,7 @@ static int prepare_speed(CatSea *s, char *err) {
     s->rot_dt = 0.0;                                 /* and their rotation (omega_e) */
     const CatDatabase *db = s->db;
     const CatWaves *sea = &s->sea;
-    double U = s->st.forward_speed, lo, hi, flo, fhi;
+    double U = s->st.ks.forward_speed, lo, hi, flo, fhi;
     int n = sea->n, nx = db->n_x, i, j, bad = 0, first = -1;
     cat_wave_frequency_range(db, U, &lo, &hi);
     for (j = 0; j < n; j++)
@@ -282,9 +282,9 @@ int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *
     s->wb[2 * nx] = -1.0; s->wb[3 * nx - 1] = 1.0;
     s->wb[3 * nx] = -1.0 * s->hull.x[0]; s->wb[4 * nx - 1] = 1.0 * s->hull.x[nx - 1];
     if (radiation_tables(s, err) != 0 || rest_sums(s, err) != 0) goto fail;
-    s->st.forward_speed = p->forward_speed;
-    s->st.wave_amplitude = p->wave_amplitude;
-    s->st.wave_frequency = p->wave_frequency;
+    s->st.ks.forward_speed = p->forward_speed;
+    s->st.ks.wave_amplitude = p->wave_amplitude;
+    s->st.ks.wave_frequency = p->wave_frequency;
     cat_wave_frequency_range(db, p->forward_speed, &lo, &hi);             /* _make_sea */
     if (p->sea_state == CAT_SEA_REGULAR) {
         if (cat_regular_component(p->wave_amplitude, p->wave_frequency, &s->sea) != 0) {
@@ -339,12 +339,12 @@ int cat_sea_init(CatSea *s, const CatDatabase *db, const CatSeaParams *p, char *
     s->xs = s->Nst + 8;                             /* 2 P */
     s->etd_h = 0.0;                                 /* none yet */
     if (prepare_speed(s, err) != 0) goto fail;
-    s->st.ramp_duration = p->ramp_periods * (2.0 * M_PI / s->peak_we);
-    s->st.time = 0.0;
+    s->st.ks.ramp_duration = p->ramp_periods * (2.0 * M_PI / s->peak_we);
+    s->st.ks.time = 0.0;
     cat_sea_phase_reference(s, 0.0, s->sea.phase);
     s->st.n_components = n;
     s->st.n_memory = nX;
-    s->st.layout = CAT_SEA_STATE_LAYOUT;
+    s->st.ks.layout = CAT_STATE_LAYOUT;
     memset(s->Xre, 0, 2 * (size_t)nX * sizeof(double));
     s->snapshot = malloc(cat_sea_state_size(s));
     if (!s->snapshot) { cat_fail(err, "out of memory"); goto fail; }
@@ -356,7 +356,7 @@ fail:
 
 /* ------------------------------------------------------------------ parameters */
 int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
-    double uhi, old = s->st.forward_speed;
+    double uhi, old = s->st.ks.forward_speed;
     char r[40];
     if (!isfinite(U)) {
         cat_repr(U, r, sizeof r);
@@ -364,19 +364,19 @@ int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
                  "in m/s", r);
         return -1;
     }
-    if (U == s->st.forward_speed) return 0;
+    if (U == s->st.ks.forward_speed) return 0;
     uhi = cat_forward_speed_max(s->db, 0.0);
     if (!(0.0 <= U && U <= uhi * (1 + 1e-9))) {
         cat_fail(err, "forward_speed = %.6g m/s is outside the allowed range [0, %.6g] m/s", U,
                  uhi);
         return -1;
     }
-    cat_sea_theta(s, s->st.time, s->theta_ref);        /* phases continuous */
-    cat_sea_phase_reference(s, s->st.time, s->theta_ref);
-    s->st.forward_speed = U;
+    cat_sea_theta(s, s->st.ks.time, s->theta_ref);        /* phases continuous */
+    cat_sea_phase_reference(s, s->st.ks.time, s->theta_ref);
+    s->st.ks.forward_speed = U;
     if (prepare_speed(s, err) != 0) {
         char e2[CAT_ERRLEN];
-        s->st.forward_speed = old;
+        s->st.ks.forward_speed = old;
         prepare_speed(s, e2);
         return -1;
     }
@@ -388,7 +388,7 @@ int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
  * ("stf"), else a_inf; at the at-rest draught */
 static double static_pitch_stiffness(const CatSea *s, int zero) {
     int nx = s->hull.n_x, ns = s->ns, nr2 = 2 * s->nr, i, c;
-    double U = s->st.forward_speed, sum = 0.0;
+    double U = s->st.ks.forward_speed, sum = 0.0;
     for (i = 0; i < nx; i++) {
         const double *q = s->rad_rest + (size_t)i * nr2, *mm = q + 2 + 2 * ns;
         const double *pr = s->pole_re, *pi = s->pole_im;      /* the union's poles */
@@ -405,7 +405,7 @@ static double static_pitch_stiffness(const CatSea *s, int zero) {
 
 /* SeaSimulator.static_stiffness_problem (fmu_src/memory_speed.py static_stiffness_problem) */
 int cat_sea_static_problem(const CatSea *s, char *msg, size_t n) {
-    double U = s->st.forward_speed, k, k_conv;
+    double U = s->st.ks.forward_speed, k, k_conv;
     int zero = s->p.memory_input_speed != 0.0 && s->p.convect_memory;
     char hint[160];
     if (!(U > 0.0)) return 0;
@@ -429,17 +429,17 @@ int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
     int n = s->sea.n, j;
     if (s->p.sea_state != CAT_SEA_REGULAR) return 0;
     s->cs_valid = 0;
-    s->st.wave_amplitude = amplitude;
+    s->st.ks.wave_amplitude = amplitude;
     for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
     for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
     cat_sea_speed_terms(s);
     cat_sea_steepness(s);
-    if (frequency != s->st.wave_frequency) {
-        if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.forward_speed, err))
+    if (frequency != s->st.ks.wave_frequency) {
+        if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.ks.forward_speed, err))
             return -1;
-        cat_sea_theta(s, s->st.time, s->theta_ref);
-        cat_sea_phase_reference(s, s->st.time, s->theta_ref);
-        s->st.wave_frequency = frequency;
+        cat_sea_theta(s, s->st.ks.time, s->theta_ref);
+        cat_sea_phase_reference(s, s->st.ks.time, s->theta_ref);
+        s->st.ks.wave_frequency = frequency;
         for (j = 0; j < n; j++) s->sea.frequency[j] = frequency;
         s->sea.peak_frequency = frequency;
         if (prepare_speed(s, err) != 0) return -1;
@@ -594,7 +594,7 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
                const double *Yre, const double *Yim, double *N, Detail *o, char *err) {
     const double *x = s->hull.x, *wb = s->wb;
     int nx = s->hull.n_x, n = s->sea.n, n2 = 2 * n, P = s->ns, i;
-    double U = s->st.forward_speed, f3k, f3d, f5k, f5d, h3, h5, ncl = 0.0, ncs = 0.0;
+    double U = s->st.ks.forward_speed, f3k, f3d, f5k, f5d, h3, h5, ncl = 0.0, ncs = 0.0;
     double A0 = 0, A1 = 0, A2 = 0, wr = 0, wxr = 0, wP = 0, eP = 0, exP = 0;
     double rad3, rad5, r3, r5, m[4], det, fv3 = 0.0, fv5 = 0.0;
     double su = s->p.memory_input_speed * U;
@@ -652,8 +652,8 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
         }
     rad3 = -U * A0 * v5 - wr + U * eP;             /* radiation force without -A_inf xi'' */
     rad5 = U * A1 * v5 + wxr - U * exP + U * wP;
-    r3 = f3k + f3d + h3 + s->st.ext3 + rad3 + fv3;
-    r5 = f5k + f5d + h5 + s->st.ext5 + rad5 + fv5;
+    r3 = f3k + f3d + h3 + s->st.ks.ext3 + rad3 + fv3;
+    r5 = f5k + f5d + h5 + s->st.ks.ext5 + rad5 + fv5;
     m[0] = s->hull.mass + A0;
     m[1] = m[2] = -A1;
     m[3] = s->hull.inertia + A2;
@@ -670,11 +670,11 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
 /* the per-station memory force r[i] and momentum mu[i] at the current state (sea.h; the loads,
  * issue 20): the levels of the current motion (QNL), X_i = Y_a - x_i Y_b */
 void cat_sea_memory_station_forces(CatSea *s, double *r, double *mu) {
-    const double *y = s->st.y;
+    const double *y = s->st.ks.y;
     int i;
     double ainf;
     if (s->p.mode != CAT_LINEAR)      /* lev_j, lev_t at the current time and motion */
-        cat_sea_station_densities(s, s->st.time, y[0], y[1], NULL);
+        cat_sea_station_densities(s, s->st.ks.time, y[0], y[1], NULL);
     for (i = 0; i < s->hull.n_x; i++) station_readout(s, i, s->Xre, s->Xim, &ainf, r + i, mu + i);
 }
 
@@ -833,27 +833,27 @@ int cat_sea_step(CatSea *s, double dt, char *err) {
     int k;
     for (k = 0; k < s->sea.n; k++) zmax += fabs(s->sea.amplitude[k]);
     {
-        const CatStep p = {&s->hull, 1, s->p.memory_speed_terms, s->st.ext3, s->st.ext5,
-                           s->st.forward_speed, s->p.max_step_fraction, s->hmax, zmax,
-                           s->p.validity, s->st.validity_active, s->st.validity_last,
+        const CatStep p = {&s->hull, 1, s->p.memory_speed_terms, s->st.ks.ext3, s->st.ks.ext5,
+                           s->st.ks.forward_speed, s->p.max_step_fraction, s->hmax, zmax,
+                           s->p.validity, s->st.ks.validity_active, s->st.ks.validity_last,
                            s->validity_messages, &s->n_validity_messages};
-        return cat_step(&MEMORY, s, &p, s->st.y, &s->st.time, dt, err);
+        return cat_step(&MEMORY, s, &p, s->st.ks.y, &s->st.ks.time, dt, err);
     }
 }
 
 /* ------------------------------------------------------------------ outputs */
 /* SeaSimulator.outputs: the kernel's outputs (simulator.c) of the force terms at the state */
 void cat_sea_outputs(CatSea *s, double o[N_OUTPUTS]) {
-    const double *y = s->st.y;
+    const double *y = s->st.ks.y;
     char err[CAT_ERRLEN];
     Detail d;
     CatForces f;
     CatWaveOutputs w;
     memset(&d, 0, sizeof d);
     /* N into the first stage's row: it is written again by the next step's first stage */
-    if (rhs(s, s->st.time, y[0], y[1], y[2], y[3], s->Xre, s->Xim, s->Nst, &d, err))
+    if (rhs(s, s->st.ks.time, y[0], y[1], y[2], y[3], s->Xre, s->Xim, s->Nst, &d, err))
         d.a3 = d.a5 = NAN;                             /* non-finite outputs: refused */
-    cat_sea_time_vectors(s, s->st.time);
+    cat_sea_time_vectors(s, s->st.ks.time);
     w.zeta_cg = cat_sea_elevation(s, 0.0);
     w.zeta_bow = cat_sea_elevation(s, s->hull.x_bow);
     w.zeta_point = cat_sea_elevation(s, s->p.point_x);
@@ -866,7 +866,8 @@ void cat_sea_outputs(CatSea *s, double o[N_OUTPUTS]) {
     f.rad3 = d.rad3 - d.A0 * d.a3 + d.A1 * d.a5;       /* with the -A_inf xi'' part */
     f.rad5 = d.rad5 + d.A1 * d.a3 - d.A2 * d.a5;
     f.ncl = d.ncl; f.ncs = d.ncs; f.ramp = d.R;
-    cat_outputs(o, s->st.time, y, &f, s->st.ext3, s->st.ext5, s->hull.x_bow, s->p.point_x, &w);
+    cat_outputs(o, s->st.ks.time, y, &f, s->st.ks.ext3, s->st.ks.ext5, s->hull.x_bow,
+                s->p.point_x, &w);
 }
 
 /* ------------------------------------------------------------------ state */
@@ -886,10 +887,10 @@ int cat_sea_set_state(CatSea *s, const void *buffer, size_t size, char *err) {
     const unsigned char *b = buffer;
     if (size < sizeof st) { cat_fail(err, "not a SeaSimulator state"); return -1; }
     memcpy(&st, b, sizeof st);
-    if (st.layout != CAT_SEA_STATE_LAYOUT) {
-        cat_fail(err, "the memory states are in layout %d, not layout %d of this FMU (states "
-                 "per pole and input signal, issue 21): a state of another build", st.layout,
-                 CAT_SEA_STATE_LAYOUT);
+    if (st.ks.layout != CAT_STATE_LAYOUT) {
+        cat_fail(err, "the state is in layout %d, not layout %d of this FMU (the kernel's part "
+                 "written once, issue 19): a state of another build", st.ks.layout,
+                 CAT_STATE_LAYOUT);
         return -1;
     }
     if (st.n_components != s->sea.n || st.n_memory != s->st.n_memory
@@ -898,12 +899,12 @@ int cat_sea_set_state(CatSea *s, const void *buffer, size_t size, char *err) {
         return -1;
     }
     if (s->p.sea_state == CAT_SEA_REGULAR
-        && (st.wave_amplitude != s->st.wave_amplitude
-            || st.wave_frequency != s->st.wave_frequency)) {
-        if (cat_sea_set_wave(s, st.wave_amplitude, st.wave_frequency, err) != 0) return -1;
+        && (st.ks.wave_amplitude != s->st.ks.wave_amplitude
+            || st.ks.wave_frequency != s->st.ks.wave_frequency)) {
+        if (cat_sea_set_wave(s, st.ks.wave_amplitude, st.ks.wave_frequency, err) != 0) return -1;
     }
-    if (st.forward_speed != s->st.forward_speed) {
-        s->st.forward_speed = st.forward_speed;
+    if (st.ks.forward_speed != s->st.ks.forward_speed) {
+        s->st.ks.forward_speed = st.ks.forward_speed;
         if (prepare_speed(s, err) != 0) return -1;
     }
     memcpy(s->theta_ref, b + sizeof st, (size_t)(s->sea.n + 2 * st.n_memory) * sizeof(double));
@@ -923,9 +924,9 @@ int cat_sea_set_state(CatSea *s, const void *buffer, size_t size, char *err) {
 int cat_sea_station_forces(CatSea *s, const double *accelerations, CatStationForces *f,
                            char *err) {
     const CatDatabase *db = s->db;
-    const double *x = s->hull.x, *y = s->st.y, *w = s->hull.w;
+    const double *x = s->hull.x, *y = s->st.ks.y, *w = s->hull.w;
     int nx = s->hull.n_x, n2 = 2 * s->sea.n, i;
-    double U = s->st.forward_speed, rgn = db->rho * db->g * db->n_hulls, zg = db->vcg;
+    double U = s->st.ks.forward_speed, rgn = db->rho * db->g * db->n_hulls, zg = db->vcg;
     double *r, *mu, *ainf, *dens, *sv, *s0, yl[NY];
     double y3 = y[0], y5 = y[1], v3 = y[2], v5 = y[3];
     Detail d;
@@ -944,7 +945,7 @@ int cat_sea_station_forces(CatSea *s, const double *accelerations, CatStationFor
         f->a3 = accelerations[0];
         f->a5 = accelerations[1];
     } else {
-        if (rhs(s, s->st.time, y3, y5, v3, v5, s->Xre, s->Xim, s->Nst, &d, err)) {
+        if (rhs(s, s->st.ks.time, y3, y5, v3, v5, s->Xre, s->Xim, s->Nst, &d, err)) {
             free(dens);
             return -1;
         }
@@ -952,7 +953,7 @@ int cat_sea_station_forces(CatSea *s, const double *accelerations, CatStationFor
         f->a5 = d.a5;
     }
     /* the station pass at t sets the read-out levels (QNL) and the time vectors */
-    cat_sea_station_densities(s, s->st.time, y3, y5, dens);
+    cat_sea_station_densities(s, s->st.ks.time, y3, y5, dens);
     for (i = 0; i < nx; i++) station_readout(s, i, s->Xre, s->Xim, ainf + i, r + i, mu + i);
     cat_lookup_stations(&s->hull, &s->stat, 0.0, 0.0, 0.0, 0.0, yl, s0);
     if (!linear) cat_lookup_stations(&s->hull, &s->stat, y3, y5, 0.0, 0.0, yl, sv);

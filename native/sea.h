@@ -70,20 +70,14 @@ typedef struct {
 #define CAT_SEA_PHASE_ROTATION 1           /* the kernel rotates the mid-stage phasors */
 #define CAT_SEA_STAGE_SHARING 1            /* stage 3 reuses stage 2's station row dots */
 
-/* the layout of the memory states in a state: 2 = per distinct pole and input signal,
- * n_memory = 2 P complex states Y_a[P], Y_b[P] (issue 21; 1, before it, per station and pole) */
-#define CAT_SEA_STATE_LAYOUT 2
-
-/* the plain-data part of the FMU state (SeaSimulator.get_state); theta_ref[n_components] and
- * the memory states (re, im)[n_memory] follow it in a state buffer */
+/* the plain-data part of the FMU state (SeaSimulator.get_state): the kernel's part (model.h,
+ * its layout CAT_STATE_LAYOUT), then theta_ref[n_components] and the memory states (re,
+ * im)[n_memory] follow it in a state buffer: n_memory = 2 P complex states Y_a[P], Y_b[P] per
+ * distinct pole and input signal (issue 21) */
 typedef struct {
-    double time, t_ref, y[4], ext3, ext5, ramp_duration, forward_speed;
-    double wave_amplitude, wave_frequency;
-    long clamp_events;
-    int layout;                     /* CAT_SEA_STATE_LAYOUT */
+    CatKernelState ks;
+    double t_ref;
     int n_components, n_memory;
-    int validity_active[N_VC];      /* ValidityMonitor.active: condition -> last time */
-    double validity_last[N_VC];
 } CatSeaState;
 
 typedef struct {

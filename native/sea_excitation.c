@@ -16,7 +16,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static double sea_ramp(const CatSea *s, double t) { return cat_ramp(t, s->st.ramp_duration); }
+static double sea_ramp(const CatSea *s, double t) { return cat_ramp(t, s->st.ks.ramp_duration); }
 
 /* np.interp(d, levels, arange(n)) -> j, t (SeaSimulator._level_index) */
 void cat_sea_level_index(const CatSea *s, double d, int *j, double *t) {
@@ -41,7 +41,7 @@ void cat_sea_level_index(const CatSea *s, double d, int *j, double *t) {
  * the excitation forms without them (sea_options.has_speed_terms: only "paper") */
 void cat_sea_speed_terms(CatSea *s) {
     int n = s->sea.n, j, on = s->p.excitation_form == CAT_EXC_PAPER;
-    double U = s->st.forward_speed;
+    double U = s->st.ks.forward_speed;
     for (j = 0; j < n; j++) {
         s->uq[j] = on ? -U / s->we[j] * s->amp2[j] : 0.0;
         s->uq[n + j] = on ? U / s->we[j] * s->amp2[n + j] : 0.0;
@@ -68,7 +68,7 @@ static void component_values(const CatSea *s, int i, int c, int j, double v[NWC]
                                        : 0.0;
         }
         cat_section_relative_motion(db, s->hull.x, i, (size_t)i * nd + c, a3, s->beam_max, w0,
-                                    s->st.forward_speed, v);
+                                    s->st.ks.forward_speed, v);
         return;
     }
     if (s->p.excitation_form == CAT_EXC_WAVE_FREQUENCY) {
@@ -86,7 +86,7 @@ void cat_sea_steepness(CatSea *s) {
     double g = s->db->g, hs, lam;
     s->steepness[0] = 0;
     if (s->p.sea_state == CAT_SEA_REGULAR) {
-        double H = 2.0 * s->st.wave_amplitude, lw = 2.0 * M_PI / s->k[0];
+        double H = 2.0 * s->st.ks.wave_amplitude, lw = 2.0 * M_PI / s->k[0];
         if (H / lw > BREAKING_STEEPNESS)
             cat_steepness_message(H, lw, 0, s->steepness, sizeof s->steepness);
         return;
@@ -118,7 +118,7 @@ int cat_sea_outside(const CatSea *s, double lo, double hi, int j) {
 int cat_sea_excitation_tables(CatSea *s, double lo, double hi, char *err) {
     const CatDatabase *db = s->db;
     const CatWaves *sea = &s->sea;
-    double U = s->st.forward_speed, g = db->g;
+    double U = s->st.ks.forward_speed, g = db->g;
     int n = sea->n, nx = db->n_x, nd = db->n_d;
     int nl = s->nlev, pz = s->hull.prepended_zero;
     int complete = s->p.froude_krylov_form == CAT_FK_COMPLETE;

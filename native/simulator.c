@@ -117,3 +117,34 @@ int cat_step(const CatStrategy *S, void *ctx, const CatStep *p, double y[4], dou
     if (S->commit) S->commit(ctx, dt);
     return 0;
 }
+
+int cat_kernel_state_problem(const CatKernelState *k, const char *who, char *why, size_t n) {
+    const double dyn[] = {k->time, k->y[0], k->y[1], k->y[2], k->y[3], k->ext3, k->ext5,
+                          k->ramp_duration, k->forward_speed, k->wave_amplitude,
+                          k->wave_frequency};
+    char r[40];
+    int i;
+    if (k->layout != CAT_STATE_LAYOUT) {
+        snprintf(why, n, "stored %s state is in layout %d, not layout %d of this FMU (the "
+                 "kernel's part written once, issue 19; the memory states per pole and input "
+                 "signal): a state of another build", who, k->layout, CAT_STATE_LAYOUT);
+        return 1;
+    }
+    for (i = 0; i < (int)(sizeof dyn / sizeof dyn[0]); i++)
+        if (!isfinite(dyn[i])) {
+            cat_repr(dyn[i], r, sizeof r);
+            snprintf(why, n, "stored %s state has a value that is not finite (%s)", who, r);
+            return 1;
+        }
+    if (k->time < 0 || k->ramp_duration < 0 || k->clamp_events < 0 || k->forward_speed < 0) {
+        snprintf(why, n, "stored %s state has a negative time, speed, ramp or count", who);
+        return 1;
+    }
+    for (i = 0; i < N_VC; i++)
+        if ((k->validity_active[i] != 0 && k->validity_active[i] != 1)
+            || !isfinite(k->validity_last[i])) {
+            snprintf(why, n, "stored validity episode %d is invalid", i);
+            return 1;
+        }
+    return 0;
+}

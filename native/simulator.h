@@ -96,6 +96,11 @@ typedef struct {
     int *n_validity_messages;
 } CatStep;
 
+/* the kernel's part of a stored state (CatKernelState) checked as values a host set: its layout
+ * this build's, every value finite, time, speed, ramp and count not negative, the validity
+ * episodes valid; 0, or 1 with the reason ("stored <who> state ...") */
+int cat_kernel_state_problem(const CatKernelState *k, const char *who, char *why, size_t n);
+
 /* one communication step of dt: n = ceil(dt / hmax) equal RK4 sub-steps (paper s. 2.5), the
  * physically possible range at every sub-step end, the validity checks at the end; y and *time
  * are committed only if every check passed (else -1 with the message; the strategy's extra

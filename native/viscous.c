@@ -63,7 +63,7 @@ void cat_viscous_free(CatSimulator *s) {
 static void linear_terms(const CatSimulator *s, const double *beq, double B[4], double C[4],
                          double Fr[2], double Fi[2]) {
     const double *x = s->hull.x;
-    double s0 = 0, s1 = 0, s2 = 0, f0r = 0, f0i = 0, f1r = 0, f1i = 0, U = s->st.forward_speed;
+    double s0 = 0, s1 = 0, s2 = 0, f0r = 0, f0i = 0, f1r = 0, f1i = 0, U = s->st.ks.forward_speed;
     int i;
     for (i = 0; i < s->hull.n_x; i++) {
         s0 += beq[i]; s1 += beq[i] * x[i]; s2 += beq[i] * (x[i] * x[i]);
@@ -79,7 +79,7 @@ static void linear_terms(const CatSimulator *s, const double *beq, double B[4], 
 static void lorentz(CatSimulator *s, double amplitude, double *beq) {
     int n = s->hull.n_x, i, it, any = 0;
     const int max_iter = 200;
-    const double tol = 1e-10, w = s->omega_e, U = s->st.forward_speed;
+    const double tol = 1e-10, w = s->omega_e, U = s->st.ks.forward_speed;
     double z0r[4], z0i[4], f0r[2], f0i[2], *next;
     memset(beq, 0, n * sizeof *beq);
     for (i = 0; i < n; i++) any |= s->visc_c[i] > 0;
@@ -140,14 +140,14 @@ void cat_viscous_prepare(CatSimulator *s) {
     if (!s->st.viscous_damping) return;
     cat_viscous_stations(h, s->st.viscous_damping_factor, s->visc_c, s->visc_cw);
     for (i = 0; i < n; i++) {          /* wave_velocity_rows: visc_cw held the centroid depth */
-        double x = h->x[i], decay = s->st.wave_frequency * exp(-k * s->visc_cw[i]);
+        double x = h->x[i], decay = s->st.ks.wave_frequency * exp(-k * s->visc_cw[i]);
         s->visc_cw[i] = -decay * sin(k * x);
         s->visc_sw[i] = -decay * cos(k * x);
     }
     if (s->st.mode == CAT_LINEAR) {      /* Lorentz at the wave amplitude */
         double B[4], C[4], Fr[2], Fi[2];
         int j;
-        lorentz(s, s->st.wave_amplitude, s->visc_beq);
+        lorentz(s, s->st.ks.wave_amplitude, s->visc_beq);
         linear_terms(s, s->visc_beq, B, C, Fr, Fi);
         for (j = 0; j < 4; j++) { s->visc_B[j] = B[j]; s->visc_C[j] = C[j]; }
         for (j = 0; j < 2; j++) { s->visc_Fr[j] = Fr[j]; s->visc_Fi[j] = Fi[j]; }
@@ -158,7 +158,7 @@ void cat_viscous_prepare(CatSimulator *s) {
 void cat_viscous_force(const CatSimulator *s, double y5, double v3, double v5, double a,
                        double b, double *f3, double *f5) {
     const double *x = s->hull.x;
-    double u = v3 + s->st.forward_speed * y5, F3 = 0.0, F5 = 0.0;
+    double u = v3 + s->st.ks.forward_speed * y5, F3 = 0.0, F5 = 0.0;
     int i;
     for (i = 0; i < s->hull.n_x; i++) {
         double vr = ((u - x[i] * v5) - s->visc_cw[i] * a) - s->visc_sw[i] * b;
@@ -176,7 +176,7 @@ void cat_viscous_force(const CatSimulator *s, double y5, double v3, double v5, d
 void cat_viscous_station_loads(const CatSimulator *s, double y5, double v3, double v5, double a,
                                double b, double *q) {
     const double *x = s->hull.x;
-    double u = v3 + s->st.forward_speed * y5;
+    double u = v3 + s->st.ks.forward_speed * y5;
     int i;
     for (i = 0; i < s->hull.n_x; i++) {
         double vr = ((u - x[i] * v5) - s->visc_cw[i] * a) - s->visc_sw[i] * b;

@@ -184,25 +184,35 @@ def case_state_values(h: Host, memory: str, which_bits: str = "sample"):
 
 
 
+#: sizeof(CatKernelState) of native/model.h on linux64 (LP64): layout (int, padded to 8),
+#: 11 doubles, clamp_events (long), validity_active (5 int, padded to 8), validity_last (5
+#: doubles)
+KERNEL_STATE_BYTES = 8 + 11 * 8 + 8 + 24 + 5 * 8
+
+
 def case_state_layout(h: Host):
-    """The memory model's state holds its memory states in layout 2 (per pole and input signal,
-    issue 21; native/sea.h CAT_SEA_STATE_LAYOUT): the same state with the layout field set to
-    1 (the per-station layout before) or 3, the checksum made right, is refused at
-    fmi2DeSerializeFMUstate and at fmi2SetFMUstate with a message naming the layout; the
-    instance steps on.  The field is found as the sea state's (clamp_events 0, layout 2,
-    n_components 1 of the regular wave, n_memory) after the Saved block."""
+    """The state is in layout 3 (issue 19: the kernel's part written once, its first field the
+    layout; the memory states per pole and input signal, issue 21; native/model.h
+    CAT_STATE_LAYOUT): the same state with the layout field set to 2 (the memory states' layout
+    before issue 19) or 4, the checksum made right, is refused at fmi2DeSerializeFMUstate and
+    at fmi2SetFMUstate with a message naming the layout; the instance steps on.  The field is
+    found as the first of the sea state, whose kernel part (KERNEL_STATE_BYTES) is followed by
+    t_ref 0 (no speed change), n_components 1 of the regular wave and n_memory, after the Saved
+    block."""
     L = h.lib
     c = running(h, 30, {"radiation_model": "memory"}, {"wave_amplitude": 0.03,
                                                       "wave_frequency": 5.0})
     state = c_void_p()
     assert L.fmi2GetFMUstate(c, byref(state)) == 0
     data = serialize(h, c, state)
-    pat = struct.pack("<qii", 0, 2, 1)
-    offs = [o for o in range(HEADER, len(data) - 16, 8) if data[o:o + 16] == pat]
+    pat = struct.pack("<di", 0.0, 1)
+    offs = [o for o in range(HEADER + KERNEL_STATE_BYTES, len(data) - 16, 8)
+            if data[o:o + 12] == pat
+            and struct.unpack_from("<i", data, o - KERNEL_STATE_BYTES)[0] == 3]
     out = {"found": len(offs)}
-    off = offs[-1] + 8
-    out["n_memory"] = struct.unpack_from("<i", data, off + 8)[0]
-    for layout in (1, 3):
+    off = offs[-1] - KERNEL_STATE_BYTES
+    out["n_memory"] = struct.unpack_from("<i", data, offs[-1] + 12)[0]
+    for layout in (2, 4):
         bad = data[:off] + struct.pack("<i", layout) + data[off + 4:]
         h.messages.clear()
         restored = c_void_p()

@@ -33,9 +33,9 @@ int main(int argc, char **argv) {
     nx = db.n_x;
     dens = malloc((size_t)nx * (CAT_NSV > 4 ? CAT_NSV : 4) * sizeof(double));
     p.mode = atoi(argv[2]);
-    p.wave_amplitude = atof(argv[3]);
-    p.wave_frequency = atof(argv[4]);
-    p.forward_speed = atof(argv[5]);
+    p.ks.wave_amplitude = atof(argv[3]);
+    p.ks.wave_frequency = atof(argv[4]);
+    p.ks.forward_speed = atof(argv[5]);
     n = atoi(argv[6]);
     p.ramp_periods = 2.0;
     p.max_step_fraction = 0.01;
@@ -66,13 +66,13 @@ int main(int argc, char **argv) {
     q.sea_state = CAT_SEA_JONSWAP;
     q.mode = p.mode;
     q.froude_krylov_form = CAT_FK_COMPLETE;
-    q.significant_wave_height = 2.0 * p.wave_amplitude;
-    q.peak_period = 2.0 * M_PI / p.wave_frequency;
+    q.significant_wave_height = 2.0 * p.ks.wave_amplitude;
+    q.peak_period = 2.0 * M_PI / p.ks.wave_frequency;
     q.peak_enhancement = 3.3;
     q.wave_seed = 3;
     q.wave_components = 60;
     q.wave_table = "";
-    q.forward_speed = p.forward_speed;
+    q.forward_speed = p.ks.forward_speed;
     q.ramp_periods = 2.0;
     q.max_step_fraction = 0.02;
     q.validity = CAT_VALIDITY_IGNORE;
@@ -80,7 +80,7 @@ int main(int argc, char **argv) {
     for (k = 0; k < n; k++)
         if (cat_sea_step(&sea, dt, err)) { printf("ERROR %s\n", err); return 1; }
     cat_sea_outputs(&sea, out);
-    cat_sea_station_densities(&sea, sea.st.time, sea.st.y[0], sea.st.y[1], dens);
+    cat_sea_station_densities(&sea, sea.st.ks.time, sea.st.ks.y[0], sea.st.ks.y[1], dens);
     fc = fs = 0.0;
     for (i = 0; i < nx; i++) {     /* irregular_excitation.exciting_forces' quadratures */
         double w = sea.hull.w[i], x = sea.hull.x[i];

@@ -21,9 +21,9 @@ int main(int argc, char **argv) {
     if (cat_database_load(&db, argv[1], err)) { printf("ERROR %s\n", err); return 1; }
     p.radiation_form = atoi(argv[2]);
     p.mode = atoi(argv[3]);
-    p.wave_amplitude = atof(argv[4]);
-    p.wave_frequency = atof(argv[5]);
-    p.forward_speed = atof(argv[6]);
+    p.ks.wave_amplitude = atof(argv[4]);
+    p.ks.wave_frequency = atof(argv[5]);
+    p.ks.forward_speed = atof(argv[6]);
     n = atoi(argv[7]);
     dt = atof(argv[8]);
     p.ramp_periods = 5.0;
@@ -31,7 +31,7 @@ int main(int argc, char **argv) {
     if (cat_sim_init(&s, &db, &p, err)) { printf("ERROR %s\n", err); return 1; }
     for (k = 0; k < n; k++) {
         if (cat_sim_step(&s, dt, err)) { printf("ERROR %s\n", err); return 1; }
-        printf("%.17g %.17g %.17g %.17g\n", s.st.y[0], s.st.y[1], s.st.y[2], s.st.y[3]);
+        printf("%.17g %.17g %.17g %.17g\n", s.st.ks.y[0], s.st.ks.y[1], s.st.ks.y[2], s.st.ks.y[3]);
     }
     cat_sim_free(&s);
     cat_database_free(&db);

@@ -64,7 +64,7 @@ int main(int argc, char **argv) {
     mu = r + nx;
     cat_sea_memory_station_forces(&s, r, mu);
     for (i = 0; i < nx; i++) {
-        const double *y = s.st.y, x = s.hull.x[i];
+        const double *y = s.st.ks.y, x = s.hull.x[i];
         int nr2 = 2 * s.nr;
         double ainf, V = (y[2] - x * y[3]) + U * y[1], Pc, e = i == 0 ? -1.0 : i == nx - 1;
         if (p.mode == CAT_LINEAR) ainf = s.rad_rest[(size_t)i * nr2];

@@ -95,9 +95,9 @@ static int frequency_model(char **argv) {
     memset(&p, 0, sizeof p);
     p.mode = atoi(argv[2]);
     p.radiation_form = atoi(argv[4]) ? CAT_PAPER : CAT_STABILISED;
-    p.wave_amplitude = atof(argv[5]);
-    p.wave_frequency = atof(argv[6]);
-    p.forward_speed = atof(argv[7]);
+    p.ks.wave_amplitude = atof(argv[5]);
+    p.ks.wave_frequency = atof(argv[6]);
+    p.ks.forward_speed = atof(argv[7]);
     n = atoi(argv[8]);
     dt = atof(argv[9]);
     p.viscous_damping = atoi(argv[10]);
@@ -110,8 +110,8 @@ static int frequency_model(char **argv) {
     p.max_step_fraction = 0.01;
     p.validity = CAT_VALIDITY_IGNORE;
     if (cat_sim_init(&s, &db, &p, err)) { printf("ERROR %s\n", err); return 1; }
-    s.st.ext3 = atof(argv[13]);
-    s.st.ext5 = atof(argv[14]);
+    s.st.ks.ext3 = atof(argv[13]);
+    s.st.ks.ext5 = atof(argv[14]);
     for (k = 0; k < n; k++)
         if (cat_sim_step(&s, dt, err)) { printf("ERROR %s\n", err); return 1; }
     if (cat_station_forces_alloc(&f, s.hull.n_x)) return 1;
@@ -131,7 +131,7 @@ static int frequency_model(char **argv) {
         printf("reuse %.17g\n", worst);
         cat_station_forces_free(&g);
     }
-    r = report(&db, &s.hull, &s.tab, &f, out, s.st.ext3, s.st.ext5);
+    r = report(&db, &s.hull, &s.tab, &f, out, s.st.ks.ext3, s.st.ks.ext5);
     cat_station_forces_free(&f);
     cat_sim_free(&s);
     cat_database_free(&db);
@@ -178,8 +178,8 @@ int main(int argc, char **argv) {
     p.max_step_fraction = 0.02;
     p.validity = CAT_VALIDITY_IGNORE;
     if (cat_sea_init(&s, &db, &p, err)) { printf("ERROR %s\n", err); return 1; }
-    s.st.ext3 = atof(argv[11]);
-    s.st.ext5 = atof(argv[12]);
+    s.st.ks.ext3 = atof(argv[11]);
+    s.st.ks.ext5 = atof(argv[12]);
     for (k = 0; k < n; k++)
         if (cat_sea_step(&s, dt, err)) { printf("ERROR %s\n", err); return 1; }
     nx = s.hull.n_x;
@@ -207,7 +207,7 @@ int main(int argc, char **argv) {
         row("mu", NULL, r + nx, nx);
         free(r);
     }
-    if (report(&db, &s.hull, &s.stat, &f, out, s.st.ext3, s.st.ext5)) return 1;
+    if (report(&db, &s.hull, &s.stat, &f, out, s.st.ks.ext3, s.st.ks.ext5)) return 1;
     cat_station_forces_free(&f);
     cat_sea_free(&s);
     cat_database_free(&db);

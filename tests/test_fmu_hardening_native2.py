@@ -110,16 +110,16 @@ def test_corrupted_state_values_are_refused_and_the_instance_unchanged(fmus, rad
 
 
 def test_memory_state_of_another_layout_is_refused_naming_it(fmus):
-    """Issue 21: the memory states are per pole and input signal (layout 2); a state whose
-    layout field says 1 (the per-station layout) or 3 is refused, as serialized (checksum made
-    right) and in memory, with a message naming both layouts; the instance steps on."""
+    """Issue 19: the state is in layout 3 (the kernel's part written once; the memory states
+    per pole and input signal, issue 21); a state whose layout field says 2 (the memory states'
+    layout before issue 19) or 4 is refused, as serialized (checksum made right) and in memory,
+    with a message naming both layouts; the instance steps on."""
     r, _ = probe("state_layout", fmus["unzipped"]["native"])
     assert r["found"] == 1 and r["n_memory"] > 0 and r["n_memory"] % 2 == 0, r
-    for layout in ("1", "3"):
+    for layout in ("2", "4"):
         c = r[layout]
         assert (c["deserialize"], c["set_state"]) == (3, 3), c
-        text = (f"stored sea simulator state has its memory states in layout {layout}, not "
-                f"layout 2 of this FMU")
+        text = (f"stored sea simulator state is in layout {layout}, not layout 3 of this FMU")
         assert len(c["messages"]) == 2, c
         assert c["messages"][0].startswith("fmi2DeSerializeFMUstate: " + text), c
         assert c["messages"][1].startswith("fmi2SetFMUstate: " + text), c
