@@ -70,6 +70,11 @@ size_t model_state_size(void *model) {
 }
 
 static const char *choice(const Model *m, int vr) { return VARS[vr].choices[(int)m->s.val[vr]]; }
+/* the built strategy's kernel state (model.h CatKernelState; issue 19: written once) */
+static CatKernelState *kernel_state(Model *m) {
+    return m->memory ? &m->sea.st.ks : &m->sim.st.ks;
+}
+
 static int irregular(const Model *m) { return strcmp(choice(m, VR_sea_state), "regular") != 0; }
 static int memory_model(const Model *m) {
     return strcmp(choice(m, VR_radiation_model), "memory") == 0;
@@ -319,8 +324,7 @@ static int any_non_finite(Model *m, char *names, size_t n) {   /* _non_finite_ou
  * communication point); 0, or -1 with the message */
 static int kernel_outputs(Model *m, double out[N_OUTPUTS], char *err) {
     const double *acc = out + O_HEAVE_ACCELERATION;     /* (xi3'', xi5'') */
-    double ext3 = m->memory ? m->sea.st.ks.ext3 : m->sim.st.ks.ext3;
-    double ext5 = m->memory ? m->sea.st.ks.ext5 : m->sim.st.ks.ext5;
+    double ext3 = kernel_state(m)->ext3, ext5 = kernel_state(m)->ext5;
     if (m->memory) cat_sea_outputs(&m->sea, out);
     else if (cat_sim_outputs(&m->sim, out, err) != 0) return -1;
     if (m->loads.have_loads && m->loads.enabled
@@ -546,47 +550,39 @@ static void log_validity(Model *m, int n, char messages[][CAT_VALIDITY_MSGLEN]) 
         fmu_log(m->inst, fmi2Warning, "%s", messages[i]);
 }
 
-/* model_step with the SeaSimulator (radiation_model = 'memory'); a failed step is rolled back */
-static void sea_do_step(Model *m, double t, double dt, const double *saved_out) {
-    char a[40], b[40], c[40], names[MSGLEN], e2[CAT_ERRLEN];
-    double out[N_OUTPUTS], U = m->s.val[VR_forward_speed];
-    CatSea *sea = &m->sea;
-    size_t size = cat_sea_state_size(sea);
-    cat_sea_get_state(sea, sea->snapshot);
-    if ((U != sea->st.ks.forward_speed && (cat_sea_set_forward_speed(sea, U, m->err) != 0
-                                        || cat_sea_static_problem(sea, m->err, CAT_ERRLEN)))
-        || (sea->st.ks.ext3 = m->s.val[VR_heave_force_external],
-            sea->st.ks.ext5 = m->s.val[VR_pitch_moment_external],
-            cat_sea_step(sea, dt, m->err) != 0)) {
-        memcpy(m->s.val, saved_out, N_VARS * sizeof(double));
-        cat_sea_set_state(sea, sea->snapshot, size, e2);
-        fail(m, "step from t = %s s by %s s failed: %s", R(t, a), R(dt, b), m->err);
-        return;
-    }
-    if (kernel_outputs(m, out, m->err) != 0) {
-        memcpy(m->s.val, saved_out, N_VARS * sizeof(double));
-        cat_sea_set_state(sea, sea->snapshot, size, e2);
-        fail(m, "step from t = %s s by %s s failed: %s", R(t, a), R(dt, b), m->err);
-        return;
-    }
-    copy_outputs(m, out);
-    if (any_non_finite(m, names, sizeof names)) {
-        memcpy(m->s.val, saved_out, N_VARS * sizeof(double));
-        cat_sea_set_state(sea, sea->snapshot, size, e2);
-        fail(m, "step from t = %s s by %s s produced non-finite outputs (%s); outputs kept at "
-             "t = %s s", R(t, a), R(dt, b), names, R(t, c));
-        return;
-    }
-    m->s.time = t + dt;
-    log_validity(m, sea->n_validity_messages, sea->validity_messages);
+/* ---- the built strategy driven through one interface (issue 19): the rollback snapshot of a
+ * failed step, the speed change and the step */
+static void snapshot_save(Model *m, CatSimState *snapshot) {
+    if (m->memory) cat_sea_get_state(&m->sea, m->sea.snapshot);
+    else *snapshot = m->sim.st;
+}
+
+static void snapshot_restore(Model *m, const CatSimState *snapshot) {
+    char e2[CAT_ERRLEN];
+    if (m->memory) cat_sea_set_state(&m->sea, m->sea.snapshot, cat_sea_state_size(&m->sea), e2);
+    else cat_sim_set_state(&m->sim, &m->db, snapshot, e2);
+}
+
+/* the host's forward speed (the memory model: its static stability too); 0 or -1 (m->err) */
+static int set_speed(Model *m, double U) {
+    if (U == kernel_state(m)->forward_speed) return 0;
+    if (!m->memory) return cat_sim_set_forward_speed(&m->sim, U, m->err);
+    return cat_sea_set_forward_speed(&m->sea, U, m->err) != 0
+           || cat_sea_static_problem(&m->sea, m->err, CAT_ERRLEN) ? -1 : 0;
+}
+
+static int kernel_step(Model *m, double dt) {
+    return m->memory ? cat_sea_step(&m->sea, dt, m->err) : cat_sim_step(&m->sim, dt, m->err);
 }
 
 /* GuardedSlave._do_step + CatamaranMotions.model_step */
 void model_do_step(void *model, double t, double dt) {
     Model *m = (Model *)model;
     char a[40], b[40], c[40], names[MSGLEN];
-    double out[N_OUTPUTS], saved_out[N_VARS], U, tol;
-    CatSimState snapshot;
+    double out[N_OUTPUTS], saved_out[N_VARS], tol;
+    CatSimState snapshot;                    /* the frequency model's (the memory model's: its
+                                              * own snapshot buffer) */
+    CatKernelState *ks;
     if (m->s.has_error) {
         fail(m, "fmi2DoStep refused: the instance is in the error state (%s); restore a state "
              "with fmi2SetFMUstate or reset it", m->s.error);
@@ -624,31 +620,28 @@ void model_do_step(void *model, double t, double dt) {
         return;                                /* refused, not taken: no error state */
     }
     memcpy(saved_out, m->s.val, sizeof saved_out);
-    if (m->memory) { sea_do_step(m, t, dt, saved_out); return; }
-    snapshot = m->sim.st;
-    U = m->s.val[VR_forward_speed];
-    if ((U != m->sim.st.ks.forward_speed && cat_sim_set_forward_speed(&m->sim, U, m->err) != 0)
-        || (m->sim.st.ks.ext3 = m->s.val[VR_heave_force_external],
-            m->sim.st.ks.ext5 = m->s.val[VR_pitch_moment_external],
-            cat_sim_step(&m->sim, dt, m->err) != 0)
+    snapshot_save(m, &snapshot);
+    ks = kernel_state(m);
+    if (set_speed(m, m->s.val[VR_forward_speed]) != 0
+        || (ks->ext3 = m->s.val[VR_heave_force_external],
+            ks->ext5 = m->s.val[VR_pitch_moment_external], kernel_step(m, dt) != 0)
         || kernel_outputs(m, out, m->err) != 0) {
-        char e2[CAT_ERRLEN];
         memcpy(m->s.val, saved_out, sizeof saved_out);
-        cat_sim_set_state(&m->sim, &m->db, &snapshot, e2);
+        snapshot_restore(m, &snapshot);
         fail(m, "step from t = %s s by %s s failed: %s", R(t, a), R(dt, b), m->err);
         return;
     }
     copy_outputs(m, out);
     if (any_non_finite(m, names, sizeof names)) {
-        char e2[CAT_ERRLEN];
         memcpy(m->s.val, saved_out, sizeof saved_out);
-        cat_sim_set_state(&m->sim, &m->db, &snapshot, e2);
+        snapshot_restore(m, &snapshot);
         fail(m, "step from t = %s s by %s s produced non-finite outputs (%s); outputs kept at "
              "t = %s s", R(t, a), R(dt, b), names, R(t, c));
         return;
     }
     m->s.time = t + dt;
-    log_validity(m, m->sim.n_validity_messages, m->sim.validity_messages);
+    if (m->memory) log_validity(m, m->sea.n_validity_messages, m->sea.validity_messages);
+    else log_validity(m, m->sim.n_validity_messages, m->sim.validity_messages);
 }
 
 double model_time(void *model) { return ((Model *)model)->s.time; }
