@@ -352,55 +352,42 @@ static int loads_init(Model *m, char *err) {
     return cat_time_loads_init(&m->loads, h, load_x, m->s.val[VR_point_x], enabled, err);
 }
 
-/* CatamaranMotions.model_initialize: a new Simulator from the parameters */
 /* CatamaranMotions.model_initialize: a new Simulator (or SeaSimulator) from the parameters;
- * on failure err holds "<Python exception type>: <message>" as the slave reports it */
+ * on failure err holds "<Python exception type>: <message>" as the slave reports it (the
+ * SeaSimulator's ModelError, the Simulator's ValueError) */
 static int model_initialize(Model *m, char *err) {
     CatSimState p;
+    CatKernelState *ks;
     double out[N_OUTPUTS];
     char e2[CAT_ERRLEN];
+    const char *type = memory_model(m) ? "ModelError" : "ValueError";
     free_model(m);
     if (memory_model(m)) {                 /* radiation_model = 'memory': the SeaSimulator */
         CatSeaParams q;
         sea_params(m, &q);
-        if (cat_sea_init(&m->sea, &m->db, &q, e2) != 0) {
-            snprintf(err, CAT_ERRLEN, "ModelError: %s", e2);   /* the slave's ModelError */
-            return -1;
-        }
+        if (cat_sea_init(&m->sea, &m->db, &q, e2) != 0) goto fail;
         m->s.model_built = 1;
         m->memory = 1;
-        if (cat_sea_static_problem(&m->sea, e2, sizeof e2)) {     /* _check_static_stiffness */
-            snprintf(err, CAT_ERRLEN, "ModelError: %s", e2);
-            return -1;
-        }
+        if (cat_sea_static_problem(&m->sea, e2, sizeof e2)) goto fail;    /* static stiffness */
         if (m->sea.dropped > CAT_DROPPED_ENERGY_WARNING)
             fmu_log(m->inst, fmi2Warning, "sea_state = '%s': %.2f %% of the spectrum's energy "
                     "lies outside the database range: the waves carry it, the exciting forces "
                     "leave it out (output dropped_wave_energy_fraction)",
                     choice(m, VR_sea_state), 100 * m->sea.dropped);
-        m->sea.st.ks.ext3 = m->s.val[VR_heave_force_external];
-        m->sea.st.ks.ext5 = m->s.val[VR_pitch_moment_external];
-        if (loads_init(m, e2) != 0 || kernel_outputs(m, out, e2) != 0) {
-            snprintf(err, CAT_ERRLEN, "ModelError: %s", e2);
-            return -1;
-        }
-        copy_outputs(m, out);
-        return 0;
+    } else {
+        sim_params(m, &p);
+        if (cat_sim_init(&m->sim, &m->db, &p, e2) != 0) goto fail;
+        m->s.model_built = 1;
     }
-    sim_params(m, &p);
-    if (cat_sim_init(&m->sim, &m->db, &p, e2) != 0) {
-        snprintf(err, CAT_ERRLEN, "ValueError: %s", e2);
-        return -1;
-    }
-    m->s.model_built = 1;
-    m->sim.st.ks.ext3 = m->s.val[VR_heave_force_external];
-    m->sim.st.ks.ext5 = m->s.val[VR_pitch_moment_external];
-    if (loads_init(m, e2) != 0 || kernel_outputs(m, out, e2) != 0) {
-        snprintf(err, CAT_ERRLEN, "ValueError: %s", e2);
-        return -1;
-    }
+    ks = kernel_state(m);
+    ks->ext3 = m->s.val[VR_heave_force_external];
+    ks->ext5 = m->s.val[VR_pitch_moment_external];
+    if (loads_init(m, e2) != 0 || kernel_outputs(m, out, e2) != 0) goto fail;
     copy_outputs(m, out);
     return 0;
+fail:
+    snprintf(err, CAT_ERRLEN, "%s: %s", type, e2);
+    return -1;
 }
 
 static void set_start_values(Model *m) {
