@@ -58,19 +58,24 @@ static void component_values(const CatSea *s, int i, int c, int j, double v[NWC]
     const CatAxisPoint *pt = s->axis + j;
     int nd = db->n_d, nx = db->n_x, hi = s->p.hull_interaction;
     double w0 = s->sea.frequency[j], wt = hi == CAT_HI_NONE ? 0.0 : 1.0;
-    cat_section_values(db, pt, (size_t)i * nd + c, hi, wt, v);
+    size_t q = (size_t)i * nd + c, nk = db->n_k;
     if (s->p.excitation_form == CAT_EXC_RELATIVE_MOTION) {    /* excitation.py, eq. per level */
         double a3[3];
         int m;
+        cat_section_values(db, pt, q, hi, wt, v);
         for (m = 0; m < 3; m++) {          /* a33 of the neighbours: d a33/dx (numpy.gradient) */
             int ii = i - 1 + m;
-            a3[m] = ii >= 0 && ii < nx ? cat_section_added_mass(db, pt, (size_t)ii * nd + c, hi, wt)
-                                       : 0.0;
+            a3[m] = ii >= 0 && ii < nx
+                    ? cat_section_added_mass(db, pt, (size_t)ii * nd + c, hi, wt) : 0.0;
         }
-        cat_section_relative_motion(db, s->hull.x, i, (size_t)i * nd + c, a3, s->beam_max, w0,
+        cat_section_relative_motion(db, s->hull.x, i, q, a3, s->beam_max, w0,
                                     s->st.ks.forward_speed, v);
         return;
     }
+    /* the columns the sea uses, inline (once per component, station and level) */
+    v[WR_FK] = cat_along_k(db->froude_krylov + q * nk, pt);
+    v[WR_FKM] = cat_along_k(db->froude_krylov_moment + q * nk, pt);
+    cat_section_diffraction(db, pt, q, hi, wt, &v[WR_FDRE], &v[WR_FDIM]);
     if (s->p.excitation_form == CAT_EXC_WAVE_FREQUENCY) {
         double r = w0 / s->we[j];
         v[WR_FDRE] *= r;

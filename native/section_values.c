@@ -22,52 +22,26 @@ void cat_axis_point(const CatDatabase *db, double omega_e, double omega_d, doubl
     cat_axis_weights(db->wavenumber, db->n_k, k, &p->k0, &p->k1, &p->wk);
 }
 
-static double along_omega(const double *r, const CatAxisPoint *p) {
-    return (1 - p->wo) * r[p->o0] + p->wo * r[p->o1];
-}
-
-static double along_k(const double *r, const CatAxisPoint *p) {
-    return (1 - p->wk) * r[p->k0] + p->wk * r[p->k1];
-}
-
-static double bilinear(const double *r, int nk, const CatAxisPoint *p) {   /* (omega_d, k) */
-    double wd = p->wd, wk = p->wk;
-    return (1 - wd) * ((1 - wk) * r[p->d0 * nk + p->k0] + wk * r[p->d0 * nk + p->k1])
-           + wd * ((1 - wk) * r[p->d1 * nk + p->k0] + wk * r[p->d1 * nk + p->k1]);
-}
-
-/* blend_interaction: the isolated value or weight twin + (1 - weight) isolated */
-static double blend(int form, double weight, double twin, double iso) {
-    return form == CAT_HI_NONE ? iso : weight * twin + (1.0 - weight) * iso;
-}
-
 double cat_section_added_mass(const CatDatabase *db, const CatAxisPoint *p, size_t q,
                               int hull_interaction, double weight) {
     size_t no = db->n_omega;
-    double a = along_omega(db->added_mass + q * no, p);
+    double a = cat_along_omega(db->added_mass + q * no, p);
     if (hull_interaction == CAT_HI_FULL) return a;
-    return blend(hull_interaction, weight, a, along_omega(db->added_mass_isolated + q * no, p));
+    return cat_blend(hull_interaction, weight, a,
+                     cat_along_omega(db->added_mass_isolated + q * no, p));
 }
 
 void cat_section_values(const CatDatabase *db, const CatAxisPoint *p, size_t q,
                         int hull_interaction, double weight, double v[NWC]) {
     size_t no = db->n_omega, nk = db->n_k;
-    v[WR_A] = along_omega(db->added_mass + q * no, p);
-    v[WR_B] = along_omega(db->radiation_damping + q * no, p);
-    v[WR_FK] = along_k(db->froude_krylov + q * nk, p);
-    v[WR_FKM] = along_k(db->froude_krylov_moment + q * nk, p);
-    v[WR_FDRE] = bilinear(db->diffraction_re + q * no * nk, (int)nk, p);
-    v[WR_FDIM] = bilinear(db->diffraction_im + q * no * nk, (int)nk, p);
-    if (hull_interaction != CAT_HI_FULL) {       /* hook: demi-hull interaction */
-        int f = hull_interaction;
-        v[WR_A] = blend(f, weight, v[WR_A], along_omega(db->added_mass_isolated + q * no, p));
-        v[WR_B] = blend(f, weight, v[WR_B],
-                        along_omega(db->radiation_damping_isolated + q * no, p));
-        v[WR_FDRE] = blend(f, weight, v[WR_FDRE],
-                           bilinear(db->diffraction_isolated_re + q * no * nk, (int)nk, p));
-        v[WR_FDIM] = blend(f, weight, v[WR_FDIM],
-                           bilinear(db->diffraction_isolated_im + q * no * nk, (int)nk, p));
-    }
+    v[WR_A] = cat_section_added_mass(db, p, q, hull_interaction, weight);
+    v[WR_B] = cat_along_omega(db->radiation_damping + q * no, p);
+    if (hull_interaction != CAT_HI_FULL)
+        v[WR_B] = cat_blend(hull_interaction, weight, v[WR_B],
+                            cat_along_omega(db->radiation_damping_isolated + q * no, p));
+    v[WR_FK] = cat_along_k(db->froude_krylov + q * nk, p);
+    v[WR_FKM] = cat_along_k(db->froude_krylov_moment + q * nk, p);
+    cat_section_diffraction(db, p, q, hull_interaction, weight, &v[WR_FDRE], &v[WR_FDIM]);
 }
 
 void cat_section_relative_motion(const CatDatabase *db, const double *x, int i, size_t q,

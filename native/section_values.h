@@ -24,15 +24,52 @@ typedef struct {
 void cat_axis_point(const CatDatabase *db, double omega_e, double omega_d, double k,
                     CatAxisPoint *p);
 
+/* linear along the omega axis (at w_e), along the wavenumber axis, and bilinear in (omega_d,
+ * k) of one database row (inline: the memory strategy gathers once per component) */
+static inline double cat_along_omega(const double *r, const CatAxisPoint *p) {
+    return (1 - p->wo) * r[p->o0] + p->wo * r[p->o1];
+}
+
+static inline double cat_along_k(const double *r, const CatAxisPoint *p) {
+    return (1 - p->wk) * r[p->k0] + p->wk * r[p->k1];
+}
+
+static inline double cat_bilinear(const double *r, int nk, const CatAxisPoint *p) {
+    double wd = p->wd, wk = p->wk;
+    return (1 - wd) * ((1 - wk) * r[p->d0 * nk + p->k0] + wk * r[p->d0 * nk + p->k1])
+           + wd * ((1 - wk) * r[p->d1 * nk + p->k0] + wk * r[p->d1 * nk + p->k1]);
+}
+
+/* blend_interaction (fmu_src/hull_interaction.py): the twin-hull value (CAT_HI_FULL), the
+ * isolated demi-hull's (CAT_HI_NONE) or weight twin + (1 - weight) isolated
+ * (CAT_HI_SPEED_DEPENDENT) */
+static inline double cat_blend(int form, double weight, double twin, double iso) {
+    return form == CAT_HI_NONE ? iso : weight * twin + (1.0 - weight) * iso;
+}
+
+/* the diffraction force f_D (re, im) of station-draught q = i n_d + c at the point (omega_d,
+ * k), blended by hull_interaction */
+static inline void cat_section_diffraction(const CatDatabase *db, const CatAxisPoint *p,
+                                           size_t q, int hull_interaction, double weight,
+                                           double *fr, double *fi) {
+    size_t nk = db->n_k, r = q * db->n_omega * nk;
+    *fr = cat_bilinear(db->diffraction_re + r, (int)nk, p);
+    *fi = cat_bilinear(db->diffraction_im + r, (int)nk, p);
+    if (hull_interaction != CAT_HI_FULL) {       /* hook: demi-hull interaction */
+        *fr = cat_blend(hull_interaction, weight, *fr,
+                        cat_bilinear(db->diffraction_isolated_re + r, (int)nk, p));
+        *fi = cat_blend(hull_interaction, weight, *fi,
+                        cat_bilinear(db->diffraction_isolated_im + r, (int)nk, p));
+    }
+}
+
 /* the sectional values of station-draught q = i n_d + c of the database at the point, in the
  * column order WR_* of model.h: a33, b33 (at w_e), f_FK (at k), f_D re, im (at omega_d, k),
- * m_FK (at k); hull_interaction (fmu_src/hull_interaction.py blend_interaction): the twin-hull
- * values (CAT_HI_FULL), the isolated demi-hull's (CAT_HI_NONE) or weight twin + (1 - weight)
- * isolated (CAT_HI_SPEED_DEPENDENT) */
+ * m_FK (at k); a33, b33 and f_D blended by hull_interaction (cat_blend) */
 void cat_section_values(const CatDatabase *db, const CatAxisPoint *p, size_t q,
                         int hull_interaction, double weight, double v[NWC]);
 
-/* a33 alone (the relative-motion force's d a33/dx needs the neighbours') */
+/* a33 alone, blended (the relative-motion force's d a33/dx needs the neighbours') */
 double cat_section_added_mass(const CatDatabase *db, const CatAxisPoint *p, size_t q,
                               int hull_interaction, double weight);
 
