@@ -12,6 +12,7 @@
 #include <stddef.h>
 #include "loads.h"
 #include "model.h"
+#include "section_values.h"
 #include "validity.h"
 
 /* sea_state (fmu_src/sea_state.py SEA_STATES, in that order) */
@@ -69,20 +70,14 @@ typedef struct {
 #define CAT_SEA_PHASE_ROTATION 1           /* the kernel rotates the mid-stage phasors */
 #define CAT_SEA_STAGE_SHARING 1            /* stage 3 reuses stage 2's station row dots */
 
-/* the layout of the memory states in a state: 2 = per distinct pole and input signal,
- * n_memory = 2 P complex states Y_a[P], Y_b[P] (issue 21; 1, before it, per station and pole) */
-#define CAT_SEA_STATE_LAYOUT 2
-
-/* the plain-data part of the FMU state (SeaSimulator.get_state); theta_ref[n_components] and
- * the memory states (re, im)[n_memory] follow it in a state buffer */
+/* the plain-data part of the FMU state (SeaSimulator.get_state): the kernel's part (model.h,
+ * its layout CAT_STATE_LAYOUT), then theta_ref[n_components] and the memory states (re,
+ * im)[n_memory] follow it in a state buffer: n_memory = 2 P complex states Y_a[P], Y_b[P] per
+ * distinct pole and input signal (issue 21) */
 typedef struct {
-    double time, t_ref, y[4], ext3, ext5, ramp_duration, forward_speed;
-    double wave_amplitude, wave_frequency;
-    long clamp_events;
-    int layout;                     /* CAT_SEA_STATE_LAYOUT */
+    CatKernelState ks;
+    double t_ref;
     int n_components, n_memory;
-    int validity_active[N_VC];      /* ValidityMonitor.active: condition -> last time */
-    double validity_last[N_VC];
 } CatSeaState;
 
 typedef struct {
@@ -110,9 +105,7 @@ typedef struct {
     double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
     double *wave;                   /* (n_x * n_lv, L) rows (excitation_tables) */
     double *Y_rest;                 /* (4, L) */
-    int *axis_index;                /* per component: wavenumber j0, j1, omega_e i0, i1, f_D's
-                                     * omega i0, i1 */
-    double *axis_weight;            /* per component: tk, tw (omega_e), tw (f_D) */
+    CatAxisPoint *axis;             /* per component: its point of the database axes */
     double beam_max;                /* largest waterline beam (relative_motion) */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, omega_force, C[4];
     double dropped;                 /* SeaSimulator.dropped_energy_fraction: the energy share of
