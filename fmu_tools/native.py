@@ -418,6 +418,8 @@ def compile_library(platform: str, include_dir: Path, output: Path, cc=None,
         raise RuntimeError(f"no compiler for {platform} (gcc / {MINGW_CC})")
     layer = "fmi2" if fmi_version == "2.0" else "fmi3"
     cmd = [cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Wno-unused-parameter", "-shared",
+           # a missing prototype is an error: an implicit int return silently breaks numbers
+           "-Werror=implicit-function-declaration",
            "-I", str(include_dir), "-I", str(NATIVE_DIR), "-I", str(NATIVE_DIR / layer)]
     if layer == "fmi2":
         cmd += ["-I", str(fmi_headers_dir())]
