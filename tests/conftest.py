@@ -2,8 +2,16 @@
 builder (cached by content hash in pytest's cache) and synthetic databases of analytic sections."""
 import pytest
 
+import shared_builds
 from fmu_src.database import load_database
 from synthetic_database import wigley_database_path, write_synthetic_database
+
+
+@pytest.fixture(scope="session", autouse=True)
+def shared_build_directory(tmp_path_factory):
+    """The session's directory of what is built once and shared by the test files and the
+    pytest-xdist workers (tests/shared_builds.py: the small database, the FMUs)."""
+    return shared_builds.configure(tmp_path_factory)
 
 
 @pytest.fixture(scope="session")
@@ -39,8 +47,9 @@ def shipped_db():
     from build_script import load_build_script
     build = load_build_script()
     try:
-        path = build.build_or_reuse_database(build.DEFAULT_HULL,
-                                             build.grid_options(build.parse_args([])))
+        with shared_builds.file_lock(build.CACHE_DIR / ".tests_shipped_db.lock"):  # one builder
+            path = build.build_or_reuse_database(build.DEFAULT_HULL,
+                                                 build.grid_options(build.parse_args([])))
     except ImportError:                       # pragma: no cover - builder missing
         pytest.skip("database_builder not available")
     return load_database(path)
@@ -77,4 +86,4 @@ def small_wigley_fmu(tmp_path_factory):
     from synthetic_database import write_small_wigley_database
     work = tmp_path_factory.mktemp("small_wigley_fmu")
     path = write_small_wigley_database(work / "small.nc")
-    return path, load_build_script().build_catamaran_fmu(path, work / "dist")
+    return path, shared_builds.fmu(load_build_script().build_catamaran_fmu, work / "dist", path)

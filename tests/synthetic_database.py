@@ -180,7 +180,14 @@ def write_synthetic_database(path, **kwargs):
 
 def write_small_wigley_database(path):
     """A small real database of the Wigley catamaran for the FMU tests (database_builder:
-    11 stations, 6 draughts, 12 frequencies, 8 wave numbers, 8 panels; < 1 s)."""
+    11 stations, 6 draughts, 12 frequencies, 8 wave numbers, 8 panels; < 1 s).  Built once per
+    test session and copied to ``path`` (tests/shared_builds.py)."""
+    import shared_builds
+    shared_builds.small_wigley_database(path, _build_small_wigley_database)
+    return path
+
+
+def _build_small_wigley_database(path):
     from database_builder.database import build_database, default_grid, write_database
     from database_builder.hull import wigley_catamaran
     hull = wigley_catamaran(n_stations=11, n_points=9)
@@ -223,11 +230,15 @@ def wigley_database_path(cache_dir, hull_file=None, grid_kwargs=None):
     cache_dir = Path(cache_dir)
     cache_dir.mkdir(parents=True, exist_ok=True)
     path = cache_dir / f"{hull_file.stem}_{h.hexdigest()[:16]}.nc"
-    if not path.is_file():
-        hull = load_hull(hull_file)
-        grid = default_grid(hull, **grid_kwargs)
-        db = build_database(hull, grid, workers=min(2, os.cpu_count() or 1), progress=False)
-        write_database(db, path)
+    from shared_builds import file_lock
+    with file_lock(path.with_name(path.name + ".lock")):   # pytest-xdist: one worker builds
+        if not path.is_file():
+            hull = load_hull(hull_file)
+            grid = default_grid(hull, **grid_kwargs)
+            db = build_database(hull, grid, workers=min(2, os.cpu_count() or 1), progress=False)
+            tmp = path.with_name(path.name + f".{os.getpid()}.tmp")
+            write_database(db, tmp)
+            os.replace(tmp, path)         # atomic: an interrupted build leaves no half file
     return path
 
 

@@ -34,6 +34,7 @@ from test_fmu_infrastructure import Logged, open_slave, status_of  # noqa: E402
 
 
 from build_script import load_build_script as _load_build_script  # noqa: E402
+import shared_builds  # noqa: E402  (FMUs built once per session)
 
 
 BUILD = _load_build_script()
@@ -66,18 +67,18 @@ def db(database):
 @pytest.fixture(scope="module")
 def fmu(database, work):
     """The FMU as build.py writes it (status shim on Linux)."""
-    return BUILD.build_catamaran_fmu(database, work / "dist")
+    return shared_builds.fmu(BUILD.build_catamaran_fmu, work / "dist", database)
 
 
 @pytest.fixture(scope="module")
 def stock_fmu(database, work):
     """The same FMU with pythonfmu's binary (no shim): for the LD_PRELOAD recipe."""
-    return BUILD.build_catamaran_fmu(database, work / "stock", shim=False)
+    return shared_builds.fmu(BUILD.build_catamaran_fmu, work / "stock", database, shim=False)
 
 
 @pytest.fixture(scope="module")
 def ride_fmu(work):
-    return BUILD.build_ride_control_fmu(work / "dist")
+    return shared_builds.fmu(BUILD.build_ride_control_fmu, work / "dist")
 
 
 @pytest.fixture(scope="module")

@@ -16,6 +16,7 @@ TP, DT, PERIODS, SKIP = 1.4, 0.05, 100, 20      # peak period [s], output step [
 
 
 from build_script import load_build_script as _build_module  # noqa: E402
+import shared_builds  # noqa: E402  (FMUs built once per session)
 
 
 @pytest.fixture(scope="module")
@@ -25,8 +26,9 @@ def shipped(shipped_db, tmp_path_factory):
     build = _build_module()
     path = Path(shipped_db.source)
     out = tmp_path_factory.mktemp("memory_speed_fmus")
-    return path, {"python": build.build_catamaran_fmu(path, out),
-                  "native": build.build_native_fmu(path, out, platforms=["linux64"])}
+    return path, {"python": shared_builds.fmu(build.build_catamaran_fmu, out, path),
+                  "native": shared_builds.fmu(build.build_native_fmu, out, path,
+                                              platforms=["linux64"])}
 
 
 def start_values(hs, mode, U):

@@ -29,6 +29,7 @@ from fmpy import read_model_description  # noqa: E402
 from fmu_src.catamaran_slave import INTEGER_OUTPUTS, REAL_OUTPUTS, VARIABLES  # noqa: E402
 from fmu_tools import hosts, model_description as mdtools, native  # noqa: E402
 from test_fmu import BUILD  # noqa: E402  (build.py loaded by path)
+import shared_builds  # noqa: E402  (FMUs built once per session)
 from test_fmu_infrastructure import Logged, fmucheck_path, open_slave, status_of  # noqa: E402
 
 RTOL = 1e-9      # required agreement of the two FMUs (max |difference| / max |reference|)
@@ -57,8 +58,8 @@ def database(work):
 def both_fmus(database, out: Path, platforms=None) -> dict:
     """Both FMUs built by build.py from one database, and their unzipped folders."""
     native.check_ported(VARIABLES)      # a variable not ported to native/: fail, saying which
-    py = BUILD.build_catamaran_fmu(database, out)
-    nat = BUILD.build_native_fmu(database, out, platforms=platforms)
+    py = shared_builds.fmu(BUILD.build_catamaran_fmu, out, database)
+    nat = shared_builds.fmu(BUILD.build_native_fmu, out, database, platforms=platforms)
     return {"python": py, "native": nat,
             "unzipped": {"python": hosts.extract_fmu(py, out / "u_py"),
                          "native": hosts.extract_fmu(nat, out / "u_native")}}
@@ -832,7 +833,7 @@ def test_libcosim_ride_control_example_same_with_native_fmu(fmus, database, work
     pytest.importorskip("libcosimpy")
     sys.path.insert(0, str(ROOT / "examples"))
     import cosim_ride_control as example  # noqa: PLC0415
-    ride = BUILD.build_ride_control_fmu(work / "dist")
+    ride = shared_builds.fmu(BUILD.build_ride_control_fmu, work / "dist")
     values = {"forward_speed": speed, "wave_frequency": 4.5, "wave_amplitude": 0.02}
     t_n, z_n, p_n = example.run(fmus["native"], ride, 300.0, 100.0, values, 0.01, 8.0)
     t_p, z_p, p_p = example.run(fmus["python"], ride, 300.0, 100.0, values, 0.01, 8.0)

@@ -29,6 +29,7 @@ from fmpy import read_model_description  # noqa: E402
 
 from fmu_tools import cross_check, hosts, native, native3  # noqa: E402
 from test_fmu import BUILD  # noqa: E402  (build.py loaded by path)
+import shared_builds  # noqa: E402  (FMUs built once per session)
 
 RTOL = 1e-12     # required agreement with the FMI 2.0 native FMU (max |diff| / max |ref|)
 SPEED = 0.226 * math.sqrt(9.81 * 3.0)          # Fn 0.226 of the 3 m Wigley model: 1.226 m/s
@@ -54,8 +55,8 @@ def fmus(work):
     from synthetic_database import write_small_wigley_database  # noqa: PLC0415
     db = write_small_wigley_database(work / "small.nc")
     out = work / "dist"
-    f2 = BUILD.build_native_fmu(db, out)
-    f3 = BUILD.build_native_fmu3(db, out)
+    f2 = shared_builds.fmu(BUILD.build_native_fmu, out, db)
+    f3 = shared_builds.fmu(BUILD.build_native_fmu3, out, db)
     return {"2": f2, "3": f3, "u2": hosts.extract_fmu(f2, work / "u2"),
             "u3": hosts.extract_fmu(f3, work / "u3")}
 
@@ -573,7 +574,7 @@ XC_CASE = dict(cross_check.CASE, stop=2.0)    # the packaged case, shortened for
 def xc_repo(fmus, work):
     """The cross-check folders of the three FMUs (the pythonfmu FMU built here too) for a 2 s
     case: both sides, fmus/ and results/."""
-    py = BUILD.build_catamaran_fmu(work / "small.nc", work / "dist")
+    py = shared_builds.fmu(BUILD.build_catamaran_fmu, work / "dist", work / "small.nc")
     out = work / "xc"
     folders = cross_check.write_packages([py, fmus["2"], fmus["3"]], out, case=XC_CASE,
                                          database_note="the small test database", log=None)

@@ -13,6 +13,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "regression"))
 import record_simulators as rec  # noqa: E402
+import shared_builds  # noqa: E402  (FMUs built once per session)
 
 
 def _reference():
@@ -34,7 +35,8 @@ def test_python_simulators_reproduce_the_recorded_matrix(shipped_db):
 
 def test_fmu_reproduces_the_recorded_matrix(shipped_db, tmp_path):
     from build_script import load_build_script
-    fmu = load_build_script().build_catamaran_fmu(Path(shipped_db.source), tmp_path / "dist")
+    fmu = shared_builds.fmu(load_build_script().build_catamaran_fmu, tmp_path / "dist",
+                            Path(shipped_db.source))
     ref = {k: v for k, v in _reference().items() if k.startswith("fmu_")}
     got = rec.fmu_in_subprocess(fmu, tmp_path / "fmu.npz")
     assert set(got) == set(ref)

@@ -25,6 +25,7 @@ from fmpy import read_model_description  # noqa: E402
 from fmu_tools import ssp as S  # noqa: E402
 from fmu_tools import system_hosts as H  # noqa: E402
 from test_fmu import BUILD, database, db, work  # noqa: E402, F401  (module fixtures)
+import shared_builds  # noqa: E402  (FMUs built once per session)
 
 STOP = 6.0
 #: sets run in every host: the default, its free case, and two far-away conditions
@@ -42,11 +43,11 @@ def _example():
 @pytest.fixture(scope="module")
 def dist(database, db, work):  # noqa: F811
     out = work / "system"
-    BUILD.build_catamaran_fmu(database, out)
-    BUILD.build_ride_control_fmu(out)
+    shared_builds.fmu(BUILD.build_catamaran_fmu, out, database)
+    shared_builds.fmu(BUILD.build_ride_control_fmu, out)
     build_native = getattr(BUILD, "build_native_fmu", None)   # the C99 FMU (issue 11), if any
     if build_native is not None:
-        build_native(database, out)
+        shared_builds.fmu(build_native, out, database)
     written = {p.name for p in BUILD.write_system_packages(out, database)}
     assert {"RideControlSystem.ssp", "OspSystemStructure.xml",
             "CatamaranMotions_OspModelDescription.xml",
