@@ -1,10 +1,31 @@
 """Databases shared by the physics tests: the real Wigley catamaran database built by the
 builder (cached by content hash in pytest's cache) and synthetic databases of analytic sections."""
-import pytest
+import os
 
-import shared_builds
-from fmu_src.database import load_database
-from synthetic_database import wigley_database_path, write_synthetic_database
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # one BLAS / OpenMP thread per pytest-xdist worker (set before numpy loads): the workers
+    # already fill the cores, and threads of two workers on the same cores only wait for each
+    # other (capytaine's OpenMP loops, OpenBLAS)
+    for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(_var, "1")
+
+import pytest  # noqa: E402
+
+import shared_builds  # noqa: E402
+from fmu_src.database import load_database  # noqa: E402
+from synthetic_database import wigley_database_path, write_synthetic_database  # noqa: E402
+
+#: the test files whose tests pytest-xdist may give to either worker: their module fixtures are
+#: cheap or built once per session (shared_builds) and each test makes what it reads.  The tests
+#: of every other file run on one worker, in order, with their module fixtures built once.
+SPLIT_FILES = {"test_native_fmu.py", "test_native_fmu3.py", "test_references.py"}
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.path.name not in SPLIT_FILES and item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(item.path.stem))
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -20,6 +20,7 @@ import hashlib
 import json
 import os
 import shutil
+import subprocess
 from pathlib import Path
 
 #: the session's shared directory (conftest.py: ``configure``); None: no sharing
@@ -37,6 +38,11 @@ def configure(tmp_path_factory) -> Path:
     global _ROOT
     _ROOT = session_root(tmp_path_factory) / "shared_builds"
     _ROOT.mkdir(parents=True, exist_ok=True)
+    return _ROOT
+
+
+def session_directory() -> Path | None:
+    """The session's shared directory, None outside pytest."""
     return _ROOT
 
 
@@ -95,21 +101,43 @@ def copy_into(path: Path | None, out: Path) -> Path | None:
     return target
 
 
-# ------------------------------------------------------------------------------ database
-def small_wigley_database(path: Path, write) -> Path:
-    """``write(path)`` (tests/synthetic_database.py's small Wigley database) once per session:
-    a copy of the session's one at ``path``.  The key is the builder's sources (the database
-    depends on nothing else)."""
+# ------------------------------------------------------------------------------ databases
+def builder_database(path: Path, write, *key_parts) -> Path:
+    """``write(path)`` (a database written by database_builder, of nothing but the builder's
+    sources and ``key_parts``) once per session: a copy of the session's one at ``path``."""
     if _ROOT is None:
         return write(path)
     root = Path(__file__).resolve().parents[1]
     sources = [src.read_bytes() for src in sorted((root / "database_builder").glob("*.py"))]
-    built = built_once("small_wigley_db", key_of(*sources),
-                       lambda d: write(d / "small_wigley.nc"))
+    name = getattr(write, "__name__", "database").strip("_")
+    built = built_once(name, key_of(*sources, *key_parts), lambda d: write(d / "database.nc"))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(built, path)
     return path
+
+
+def small_wigley_database(path: Path, write) -> Path:
+    """tests/synthetic_database.py's small Wigley database ``write(path)``, once per session."""
+    return builder_database(path, write)
+
+
+# ------------------------------------------------------------------------------ wine
+def wine_prefix(wine) -> Path | None:
+    """The session's wine prefix, made once (``wineboot --init``, seconds) under a lock; the
+    wine runs of every test and worker use it (their wineserver serves them all).  None outside
+    pytest: the caller uses its own."""
+    if _ROOT is None:
+        return None
+    prefix = _ROOT / "wineprefix"
+    made = _ROOT / "wineprefix.made"
+    with file_lock(_ROOT / "wineprefix.lock"):
+        if not made.is_file():
+            env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(prefix))
+            subprocess.run([wine, "wineboot", "--init"], env=env, capture_output=True,
+                           timeout=600)
+            made.write_text("")     # a failed wineboot: the tests' wine runs say what fails
+    return prefix
 
 
 # ------------------------------------------------------------------------------ FMUs

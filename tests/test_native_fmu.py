@@ -882,7 +882,8 @@ def test_win64_dll_under_wine_same_outputs_as_linux(fmus, work, speed, case):
              "heave_force_hydrostatic", "pitch_moment_radiation"]
     n = 120
     unz = fmus["unzipped"]["native"]
-    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(work / "wineprefix"))
+    prefix = shared_builds.wine_prefix(wine) or work / "wineprefix"   # made once per session
+    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(prefix))
     args = _host_args(fmus, unz, n, params, names, uri_prefix="file:///Z:")  # Z: is / in wine
     res = subprocess.run([wine, str(exe), "binaries\\win64\\CatamaranMotionsNative.dll", *args],
                          cwd=unz, env=env, capture_output=True, text=True, timeout=300)
@@ -1538,13 +1539,20 @@ def test_sea_kernel_components_and_rng_equal_numpy(database, work):
 
 
 def _sea_driver(work, *flags):
-    exe = work / ("sea_driver" + "".join(f.replace("-", "_") for f in flags))
-    if not exe.exists():
-        subprocess.run(["gcc", "-std=c99", "-O2", *flags, "-I", str(ROOT / "native"),
-                        str(ROOT / "tests" / "native_sea_driver.c")]
-                       + [str(ROOT / "native" / f) for f in native.KERNEL_SOURCES]
-                       + ["-o", str(exe), "-lm"], check=True)
-    return exe
+    """tests/native_sea_driver.c with the kernel, compiled with ``flags`` once per session
+    (shared_builds; outside pytest: into ``work``)."""
+    def compile_into(directory):
+        exe = Path(directory) / ("sea_driver" + "".join(f.replace("-", "_") for f in flags))
+        if not exe.exists():
+            subprocess.run(["gcc", "-std=c99", "-O2", *flags, "-I", str(ROOT / "native"),
+                            str(ROOT / "tests" / "native_sea_driver.c")]
+                           + [str(ROOT / "native" / f) for f in native.KERNEL_SOURCES]
+                           + ["-o", str(exe), "-lm"], check=True)
+        return exe
+    if shared_builds.session_directory() is None:
+        return compile_into(work)
+    return shared_builds.built_once("sea_driver", shared_builds.key_of(list(flags)),
+                                    compile_into)
 
 
 def test_sea_kernel_divergence_names_memory_speed_terms_as_python(database, work):
@@ -1648,15 +1656,19 @@ def wet_deck_fmus(work):
     """Both FMUs (linux64) of the small Wigley catamaran with a wet-deck 8 cm above the design
     waterline (database_builder Hull.wetdeck_height): the FMUs have the wet_deck_clearance_*
     outputs."""
+    path = shared_builds.builder_database(work / "wet_deck.nc", _write_wet_deck_database)
+    return dict(both_fmus(path, work / "wet_deck", platforms=["linux64"]), database=path)
+
+
+def _write_wet_deck_database(path):
     import dataclasses  # noqa: PLC0415
     from database_builder.database import build_database, default_grid, write_database  # noqa
     from database_builder.hull import wigley_catamaran  # noqa: PLC0415
     hull = wigley_catamaran(n_stations=11, n_points=9)
     hull = dataclasses.replace(hull, wetdeck_height=hull.design_draught + 0.08)
     grid = default_grid(hull, n_draughts=6, n_omega=12, n_wavenumber=8, n_panels=8)
-    path = work / "wet_deck.nc"
     write_database(build_database(hull, grid, workers=1, progress=False), path)
-    return dict(both_fmus(path, work / "wet_deck", platforms=["linux64"]), database=path)
+    return path
 
 
 @pytest.mark.parametrize("case", ["frequency_qnl", "memory_jonswap_qnl"])

@@ -548,7 +548,8 @@ def test_win64_dll_under_wine_same_outputs_as_linux(fmus, work, case):
         return f"{kind}{vr[k]}={v if kind else repr(v)}"
     tail = ["120", "0.01", *[arg(k, v) for k, v in CASES[case].items()], "--",
             *[str(vr[k]) for k in OBSERVED]]
-    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(work / "wineprefix"))
+    prefix = shared_builds.wine_prefix(wine) or work / "wineprefix"   # made once per session
+    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(prefix))
     win = subprocess.run([wine, str(exe), "binaries\\x86_64-windows\\CatamaranMotionsNative3.dll",
                           "Z:" + str(fmus["u3"] / "resources") + "\\", md.guid, *tail],
                          cwd=fmus["u3"], env=env, capture_output=True, text=True, timeout=300)
