@@ -23,7 +23,8 @@ def driver(tmp_path_factory):
     exe = tmp_path_factory.mktemp("loads") / "loads_driver"
     subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Werror", "-I", str(ROOT / "native"),
                     str(ROOT / "tests" / "native_loads_driver.c"), str(ROOT / "native" / "loads.c"),
-                    str(ROOT / "native" / "model.c"), "-o", str(exe), "-lm"], check=True)
+                    str(ROOT / "native" / "model.c"), str(ROOT / "native" / "section_values.c"),
+                    "-o", str(exe), "-lm"], check=True)
     return exe
 
 
