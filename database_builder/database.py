@@ -24,7 +24,7 @@ from .hull import (Hull, Station, froude_krylov_moment, hull_length, is_zero_bea
 from fmu_src.database import OPTIONAL_VARIABLES, VARIABLES
 
 from .expint import _tables as expint_tables
-from .section import check_gap_damping, solve_section
+from .section import check_gap_damping, solve_section, system_condition
 
 # Damping-lid ε on the free surface between the demi-hulls (section.py eq. S2g) when neither the
 # hull file nor the command line gives one; calibrated against capytaine 3D at Fn 0
@@ -171,6 +171,29 @@ def build_database(hull: Hull, grid: Grid | None = None, workers: int | None = N
         "wavenumber": grid.wavenumber, "data": data, "build_seconds": time.perf_counter() - t0,
         "attrs": {**_attributes(hull, grid), **mass_attrs},
     }
+
+
+def condition_numbers(hull: Hull, grid: Grid) -> dict:
+    """κ of the systems behind each stored section value (`section.system_condition`), shape
+    (stations, draughts, frequencies): "twin" for the whole section's a33, b33, f_D and
+    "isolated" for the demi-hull's (for a monohull both are the section's). Zero-beam stations
+    and dry sections: 0. Serial; for the reference check (tests/test_database_reference.py)."""
+    nx, nd, nw = len(hull.stations), grid.draught.size, grid.omega.size
+    out = {"twin": np.zeros((nx, nd, nw)), "isolated": np.zeros((nx, nd, nw))}
+    for i, st in enumerate(hull.stations):
+        if is_zero_beam(st):
+            continue
+        for j, d in enumerate(grid.draught):
+            out["twin"][i, j] = system_condition(st.y, st.z, d, hull.separation, grid.omega,
+                                                 g=hull.g, n_panels=grid.n_panels,
+                                                 gap_damping=grid.gap_damping)
+            if hull.separation <= 0.0:
+                out["isolated"][i, j] = out["twin"][i, j]
+            else:
+                yi, zi = isolated_demi_hull_contour(Station(0.0, st.y, st.z))
+                out["isolated"][i, j] = system_condition(yi, zi, d, 0.0, grid.omega, g=hull.g,
+                                                         n_panels=grid.n_panels)
+    return out
 
 
 def _single_threaded_blas():

@@ -72,6 +72,19 @@ def log_panel_integrals(fy, fz, ay, az, by, bz):
 # ---------------------------------------------------------------------------------------------
 # wave-part panel integrals (frequency dependent)
 # ---------------------------------------------------------------------------------------------
+def _exp_separable(K, fy, fz, node_y, node_z):
+    """e^{Kw} (F, M, Nn), w = (z + η) + i|y − ξ|, as e^{K(z+iy)} e^{K(η−iξ)}, conjugated where
+    y < ξ: one complex product per element instead of a complex exp (2 exps of (F, M) and
+    (F, Nn)). The phase is rounded as K·y and K·ξ separately (ε·K·(|y| + |ξ|) instead of
+    ε·K·|y − ξ|), a round-off-level change (docs/database.md, "Conditioning").
+    K: (F, 1, 1); fy, fz: (M, 1)."""
+    a = np.exp(K * (fz + 1j * fy))                                  # (F, M, 1)
+    b = np.exp(K * (node_z[None, :] - 1j * node_y[None, :]))        # (F, 1, Nn)
+    e = a * b
+    e.imag *= np.where(fy >= node_y[None, :], 1.0, -1.0)            # e^{iK|y−ξ|}
+    return e
+
+
 def _wave_set(K, fy, fz, node_y, node_z, ia, ib):
     """K·∫Q ds and K·∫e^{Kw} ds (dQ, dE, shape (F, M, N)) of one set of panels (eqs. G1-G3), the
     sign of y − ξ per field point and panel (0 where a panel is split at y = ξ) and, for the
@@ -84,7 +97,7 @@ def _wave_set(K, fy, fz, node_y, node_z, ia, ib):
     w_nodes = (fz + node_z[None, :]) + 1j * np.abs(fy - node_y[None, :])     # (M, Nn)
     Kw = K * w_nodes
     P_nodes = exp_e1_plus_log(Kw)
-    E_nodes = np.exp(Kw)
+    E_nodes = _exp_separable(K, fy, fz, node_y, node_z)
     # panels joining consecutive nodes (as panel_section makes them): differences chain by chain
     chain = ib.size > 0 and np.array_equal(ib, ia + 1)
 

@@ -385,6 +385,28 @@ def solve_section(y, z, draught, separation, omega, wavenumber=(), rho=1025.0, g
                                            coarse.gap_dissipation_damping))
 
 
+def system_condition(y, z, draught, separation, omega, g=9.81, n_panels=20, gap_damping=0.0,
+                     n_gap=None):
+    """2-norm condition number κ of the system matrix A of eqs. (S1), (S2), (S2g) per encounter
+    frequency (F,), the larger of the fine and the coarse (Richardson) systems that
+    `solve_section` solves with the same arguments (zeros for a dry section). A rounding change
+    of A or of the solver's path moves the solution by up to ~κ·ε relative (backward stability),
+    which is what tests/test_database_reference.py allows a round-off-level change of the builder
+    beyond its 1e-12 (docs/database.md, "Conditioning")."""
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    sides = 1 if separation <= 0.0 else 2
+    gap = (n_gap, gap_damping) if gap_damping > 0 or n_gap else (0, 0.0)
+    coarse_gap = (gap[0] if not gap[0] else max(2, gap[0] // 2), gap[1])
+    kappa = np.zeros(omega.size)
+    for n_body, (ng, eps) in ((sides * n_panels, gap), (sides * (n_panels // 2), coarse_gap)):
+        panels = panel_section(y, z, draught, separation, n_body=n_body, n_lid=None, n_gap=ng)
+        if panels is None:
+            continue
+        _, A = _system(_influence(panels), omega**2 / g, eps)
+        kappa = np.maximum(kappa, np.linalg.cond(A))
+    return kappa
+
+
 def check_gap_damping(gap_damping):
     """ValueError for a damping-lid ε that is not a finite number >= 0 (hull.gap_damping_problem)."""
     problem = gap_damping_problem(gap_damping)
@@ -406,18 +428,24 @@ def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_
     Nk = wavenumber.size
     e_k = _mean_exp(panels, wavenumber)                      # (Nk, nb)
     omega0 = np.sqrt(g * wavenumber)
-    rhs = np.zeros((omega.size, panels.n, 1 + Nk), dtype=complex)
-    rhs[:, :nb, 0] = nz
-    rhs[:, :nb, 1:] = (1j * omega0[:, None] * e_k * nz[None, :]).T[None]
-    sigma = np.linalg.solve(A, rhs)
+    rhs_d = (1j * omega0[:, None] * e_k * nz[None, :]).T       # (nb, Nk), body rows only
     weight = 2.0 * L * nz                                     # both halves of the section
-    phi3 = (pot[:, :nb] @ sigma[:, :, :1])[:, :, 0]          # heave potential on the body
+    # One batched solve of the heave problem A σ3 = n_z and the adjoint problem Aᵀλ = Φ_bᵀ w:
+    # f_D = −iρω w·(Φ_b σ7) = −iρω λ·v7 for every wave number, two factorizations with one
+    # right-hand side each instead of one with 1 + Nk (the same forces, rounded differently:
+    # docs/database.md, "Conditioning")
+    F, n = omega.size, panels.n
+    lhs = np.empty((2 * F, n, n), dtype=complex)
+    lhs[:F] = A
+    lhs[F:] = A.transpose(0, 2, 1)
+    b = np.zeros((2 * F, n, 1), dtype=complex)
+    b[:F, :nb, 0] = nz
+    b[F:, :, 0] = weight @ pot[:, :nb]
+    x = np.linalg.solve(lhs, b)
+    sigma = x[:F]                                             # (F, N, 1): the heave sources
+    phi3 = (pot[:, :nb] @ sigma)[:, :, 0]                    # heave potential on the body
     c3 = -rho * phi3 @ weight
-    # weight·(Φ_b σ) as (weight·Φ_b) σ: one row times the 49 diffraction columns instead of the
-    # (F, Nb, N) @ (F, N, 49) product; the system and its solution are unchanged, the sums
-    # regrouped (≤ 3e-15 of each variable's largest value, tests/test_database_reference.py)
-    f_d = -1j * rho * omega[:, None] * ((weight @ pot[:, :nb])[:, None, :]
-                                        @ sigma[:, :, 1:])[:, 0]
+    f_d = -1j * rho * omega[:, None] * (x[F:, :nb, 0] @ rhs_d)
     # Haskind/STF through the heave potential: ∫φ7 n_z = −∫φ3 ∂φ0/∂n = iω0 ∫φ3 e^{kz} n_z
     f_d_h = rho * omega[:, None] * omega0[None, :] * np.einsum("fi,ki->fk", phi3,
                                                               e_k * weight[None, :])
