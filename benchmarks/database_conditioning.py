@@ -107,6 +107,35 @@ def main():
                              "f_D": "diffraction"}[var])).max())
                   + "; ratio " + " ".join(f"{v:.2g}" for v in per_w))
     print(f"  largest ratio spread / (kappa eps M): {c_max:.3g}")
+    # the example database's grid (build.py): its worst system, station 10 at the top draught
+    import dataclasses
+    import build
+    from database_builder.database import default_grid
+    o = build.grid_options(build.parse_args([]))
+    hull = load_hull(build.DEFAULT_HULL)
+    grid = default_grid(hull, n_draughts=o["draughts"],
+                        wave_frequency_range=tuple(o["wave_frequency_range"]),
+                        n_omega=o["frequencies"], n_wavenumber=o["wavenumbers"],
+                        max_froude_number=o["max_froude"], n_panels=o["panels"])
+    grid = dataclasses.replace(
+        grid, omega=build.extend_axis(grid.omega, o["tail_encounter_frequency"]),
+        wavenumber=build.extend_axis(grid.wavenumber, o["tail_wavenumber"]))
+    i, j = 10, grid.draught.size - 1
+    st = hull.stations[i]
+    kap = section.system_condition(st.y, st.z, grid.draught[j], hull.separation, grid.omega,
+                                   g=hull.g, n_panels=grid.n_panels,
+                                   gap_damping=grid.gap_damping)
+    base, spread = perturbation_spread(st, grid.draught[j], hull, grid, opt.samples, rng)
+    w = int(np.argmax(kap))
+    print(f"3. the example database's grid, station {i}, draught {grid.draught[j]:.4g} m: "
+          f"largest kappa {kap[w]:.3g} at omega {grid.omega[w]:.4g} rad/s")
+    for var, s, m in zip(("a33", "b33", "f_D"), spread, magnitudes(base)):
+        kk = kap if s.ndim == 1 else kap[:, None]
+        ratio = s / (kk * EPS * m)
+        sw = s[w] if s.ndim == 1 else s[w].max()
+        print(f"    {var}: at that omega spread {sw:.3g}, ratio spread/(kappa eps M) "
+              f"{(ratio[w] if s.ndim == 1 else ratio[w].max()):.3g}; all omega max ratio "
+              f"{ratio.max():.3g}")
 
 
 if __name__ == "__main__":

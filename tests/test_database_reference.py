@@ -8,10 +8,12 @@ reference file was written by commit 00885c8's builder), built here with the wor
 Round-off allowance (docs/database.md, "Conditioning"): a section value that comes from a linear
 system of condition number κ (`database.condition_numbers`) may differ by c·κ·ε·M where that
 exceeds 1e-12 of the variable's largest magnitude (M: the entry's magnitude, |a33 + i b33/ω| for
-a33, ω times it for b33, |f_D| for f_D; ε = 2.2e-16). c = 1 from the perturbation experiment of
-benchmarks/database_conditioning.py (each element of A multiplied by 1 + δ, |δ| ≤ ε/2: spread
-/ (κ ε M) ≤ 0.66 over 20 samples of the worst and a well-conditioned section), not from any cut's
-result: a builder that only rounds differently stays inside; every well-conditioned entry
+a33, ω times it for b33, |f_D| for f_D; ε = 2.2e-16). c = 4 from the perturbation experiment of
+benchmarks/database_conditioning.py (each element of A multiplied by 1 + δ, |δ| ≤ ε/2, 20
+samples of each of three sections, the worst and a well-conditioned one of this reference set and
+the worst of the example database: the largest spread / (κ ε M) was 0.94 and 1.35), about 3x the
+largest observed ratio as a margin for the sampling, not from any cut's result: a builder that
+only rounds differently stays inside; every well-conditioned entry
 (κ ε < 1e-12 relative) keeps the plain 1e-12."""
 import numpy as np
 import pytest
@@ -21,7 +23,7 @@ from database_builder.hull import load_hull
 from make_database_reference import HULLS, OUT, ROOT, build, reference_grid
 
 TOL = 1e-12
-C_ROUNDOFF = 1.0                # c of the round-off allowance (module docstring)
+C_ROUNDOFF = 4.0                # c of the round-off allowance (module docstring)
 EPS = np.finfo(float).eps
 # variable -> (which systems' kappa, how its entry magnitude M is formed)
 CONDITIONED = {"added_mass": "twin", "radiation_damping": "twin", "diffraction": "twin",
