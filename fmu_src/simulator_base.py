@@ -1,21 +1,21 @@
-"""What the two radiation models' simulators share, written once (issue 19): the time-step
-driver (RK4 on the rigid body, the exponential RK4 of a radiation model's own states, the
-physical-range and validity checks), the ramp, the rigid-body state, the external force, the
-state's JSON bytes, the masses, the force parts and the named outputs.
+"""The one heave-pitch simulator of both radiation models (issue 19): :class:`StripSimulator`
+owns the time-step driver (RK4 on the rigid body, the exponential RK4 of a radiation model's own
+states, the physical-range and validity checks), the ramp, the rigid-body state, the
+parameters, the external force, the speed change with its rollback, the state's JSON bytes,
+the masses, the force parts and the named outputs, the loads; its radiation force is a strategy
+object ``self.radiation`` (:class:`RadiationModel`, HydroDyn's RdtnMod shape):
 
-:class:`fmu_src.model.Simulator` (radiation_model = "frequency": the paper's coefficients at
-the encounter frequency, one regular wave) and :class:`fmu_src.sea_simulator.SeaSimulator`
-(radiation_model = "memory": Cummins, a sea of one or more components) derive from
-:class:`SimulatorBase`; each supplies what :meth:`SimulatorBase.step` integrates
-(``_step_plan()``: its stage function, extra states and internal step), the
-force evaluation of its radiation model (``_detail()``: the accelerations and the force parts
-of eq. 25 at the current state, :func:`force_detail`), the incident elevation at a few points
-(``_elevations(xs)``), the frequency outputs (``_output_frequencies()``) and the per-station
-densities (``station_forces(detail)``, fmu_src.station_forces) from which the loads at
-``load_x`` and the wet-deck clearances are computed here, once per output
-(fmu_src.time_domain_loads; never in the RK4 stages).  :func:`fmu_src.simulator.make_simulator`
-builds either from one set of parameters (the FMU slaves); the parameters both take are
-checked in fmu_src.simulator_parameters.
+* :class:`fmu_src.radiation_frequency.FrequencyRadiation` (radiation_model "frequency": the
+  paper's coefficients at the encounter frequency, one regular wave) and
+* :class:`fmu_src.radiation_memory.MemoryRadiation` (radiation_model "memory": Cummins, a sea
+  of one or more components).
+
+:class:`fmu_src.model.Simulator` and :class:`fmu_src.sea_simulator.SeaSimulator` are thin
+subclasses whose ``__init__`` picks the strategy (their arguments and attributes kept);
+:func:`fmu_src.simulator.make_simulator` builds either from one set of parameters (the FMU
+slaves); the parameters both take are checked in fmu_src.simulator_parameters.  The loads at
+``load_x`` and the wet-deck clearances are computed here from the strategy's per-station
+densities, once per output (fmu_src.time_domain_loads; never in the RK4 stages).
 """
 from __future__ import annotations
 
@@ -29,7 +29,8 @@ from .physical_range import DRY, PITCH_MAX, SUBMERGED
 from .ranges import _check_finite, checked_amplitude
 from .time_domain_loads import LOAD_OUTPUTS, TimeDomainLoads, checked_load_x
 
-__all__ = ["OUTPUT_NAMES", "SimulatorBase", "force_detail"]
+__all__ = ["OUTPUT_NAMES", "RadiationModel", "StripSimulator", "SimulatorBase",
+           "force_detail"]
 
 OUTPUT_NAMES = (
     "time", "heave", "pitch", "heave_velocity", "pitch_velocity", "heave_acceleration",
@@ -63,20 +64,91 @@ def force_detail(a3, a5, froude_krylov, diffraction, hydrostatic, external, radi
     return d
 
 
-class SimulatorBase:
-    """The parts of a heave-pitch simulator that do not depend on the radiation model."""
+class RadiationModel:
+    """The interface of a radiation model of :class:`StripSimulator` (a strategy; its one
+    back-reference ``sim``, the simulator, for the state and parameters they share):
+
+    * ``_step_plan()``: what :meth:`StripSimulator.step` integrates (h_max, the stage function
+      - a bound method, looked up once per step -, its extra states X and their integrator
+      coefficients, the regular wave's phase rate and phase, the physical-range checker, the
+      bound of |zeta|); the strategy keeps X in ``_Y`` and the phase in ``_phase``, which the
+      step commits;
+    * ``_detail()``: the accelerations and the force parts of eq. (25) at the current state
+      (:func:`force_detail`); ``station_forces(detail)``: the per-station densities
+      (fmu_src.station_forces); ``_elevations(xs)``, ``wave_elevation(x, t)``: the incident
+      elevation; ``_output_frequencies()``: (encounter frequency, wavenumber) outputs;
+    * ``_check_new_speed(U)``, ``_hold_phases()``, ``_prepare_speed()``, ``_speed_changed(U)``:
+      a speed change (prepared for the speed and the draught tables);
+      ``_regular_wave_frequency()``, ``_set_wave_amplitude(a)``, ``_set_wave_frequency(w)``:
+      :meth:`StripSimulator.set_wave`;
+    * ``get_state()`` / ``set_state(s)``: the whole state with its own extra states;
+      ``static_stiffness_problem()``.
+    """
 
     #: "frequency" or "memory" (fmu_src.simulator.RADIATION_MODELS)
     radiation_model = None
-    #: share of the sea's energy the exciting forces leave out (a regular wave: none)
-    dropped_energy_fraction = 0.0
-    #: start from the frequency-domain solution without a ramp (the frequency model only)
-    start_from_linear = False
     #: the time of a sub-step's 4th stage: True the next sub-step's start t0 + (i + 1) h (t0 +
     #: dt for the last: the memory model's kept time terms are shared with the next stage 1);
     #: False t + h (the frequency model, as recorded in its regression matrix; the two differ
     #: in round-off only)
     _stage4_at_next_start = True
+
+    def _hold_phases(self):
+        """Keep the wave phases continuous through a change of speed or frequency (the
+        frequency model's phase is a state: nothing to do)."""
+
+    def _speed_changed(self, U):
+        """After a speed change (the memory model records it in its parameters)."""
+
+    def static_stiffness_problem(self):
+        """None, or why the current speed is refused (the memory model's static pitch
+        stiffness, fmu_src.memory_speed); the frequency model refuses none."""
+        return None
+
+
+class StripSimulator:
+    """The heave-pitch simulator; its radiation force is the strategy ``self.radiation``.
+
+    ``StripSimulator(radiation_class, *args, **kwargs)`` builds the strategy
+    ``radiation_class(self, *args, **kwargs)`` (which sets the simulator's parameters, hull and
+    state at rest).  The attributes of the strategy (its tables, sea, fit, stage functions,
+    diagnostics) are read and written through the simulator too (``sim.fit``, ``sim._poles``,
+    ``sim.fused_stage = False``: the names the tests, studies and benchmarks use); the
+    simulator's own attributes are found first."""
+
+    #: share of the sea's energy the exciting forces leave out (a regular wave: none)
+    dropped_energy_fraction = 0.0
+    #: start from the frequency-domain solution without a ramp (the frequency model only)
+    start_from_linear = False
+
+    def __init__(self, radiation, *args, **kwargs):
+        rad = radiation.__new__(radiation)
+        object.__setattr__(self, "radiation", rad)
+        rad.__init__(self, *args, **kwargs)
+
+    @property
+    def radiation_model(self):
+        """"frequency" or "memory" (fmu_src.simulator.RADIATION_MODELS)."""
+        return self.radiation.radiation_model
+
+    def __getattr__(self, name):
+        """An attribute the simulator does not have: the radiation strategy's."""
+        if name == "radiation" or name.startswith("__"):
+            raise AttributeError(name)
+        rad = self.__dict__.get("radiation")
+        if rad is None:
+            raise AttributeError(name)
+        return getattr(rad, name)
+
+    def __setattr__(self, name, value):
+        """A name of the radiation strategy (and not of the simulator) is set there."""
+        d = self.__dict__
+        rad = d.get("radiation")
+        if rad is not None and name not in d and (name in rad.__dict__
+                                                  or hasattr(type(rad), name)):
+            setattr(rad, name, value)
+        else:
+            object.__setattr__(self, name, value)
 
     # -- ramp -----------------------------------------------------------------------------------
     def _ramp(self, t):
@@ -92,7 +164,7 @@ class SimulatorBase:
         and, for a radiation model with its own states (memory), the exponential RK4 of Cox &
         Matthews on them (fmu_src.step_rule.etd_coefficients; the same four stages).
 
-        The radiation model supplies (:meth:`_step_plan`) h_max, the stage function
+        The radiation strategy supplies (``_step_plan()``, :class:`RadiationModel`) h_max, the stage function
         ``stage(t, theta, y3, y5, v3, v5, X) -> (a3, a5, N)`` (theta the regular wave's phase
         of the frequency model; N the forcing of the extra states X' = p X + N, None without
         them), the extra states X (or None) with their integrator coefficients, the phase rate
@@ -101,7 +173,8 @@ class SimulatorBase:
         extra states, ``_phase`` the regular wave's phase.  Nothing is committed if a check
         raises."""
         dt = self._checked_step(dt)
-        hmax, stage, X, coeffs, we, th0, rng, zmax = self._step_plan()
+        rad = self.radiation
+        hmax, stage, X, coeffs, we, th0, rng, zmax = rad._step_plan()
         phased = th0 is not None            # the regular wave's phase (frequency model)
         if not phased:
             we = th0 = 0.0
@@ -114,7 +187,7 @@ class SimulatorBase:
         whole = DRY | SUBMERGED
         t_next = t0
         extra = X is not None
-        exact_end = self._stage4_at_next_start
+        exact_end = rad._stage4_at_next_start
         if extra:
             E2, E, Q, F1, F2, F3 = coeffs(h)
         X2 = X3 = None
@@ -170,9 +243,9 @@ class SimulatorBase:
         self._y = [y3, y5, v3, v5]
         self.time = t0 + dt
         if extra:
-            self._Y = X
+            rad._Y = X
         if phased:
-            self._phase = th_end
+            rad._phase = th_end
 
     # -- external force -------------------------------------------------------------------------
     def set_external_force(self, heave_force=0.0, pitch_moment=0.0):
@@ -190,39 +263,34 @@ class SimulatorBase:
         U = _check_finite("forward_speed", forward_speed, "m/s")
         if U == self.forward_speed:
             return
-        self._check_new_speed(U)
-        self._hold_phases()
+        rad = self.radiation
+        rad._check_new_speed(U)
+        rad._hold_phases()
         old = self.forward_speed
         self.forward_speed = U
         try:
-            self._prepare_speed()
+            rad._prepare_speed()
         except ValueError:
             self.forward_speed = old
-            self._prepare_speed()
+            rad._prepare_speed()
             raise
-        self._speed_changed(U)
+        rad._speed_changed(U)
 
     def set_wave(self, amplitude=None, frequency=None):
         """Change the regular wave's amplitude [m] and/or frequency [rad/s] (phase continuous);
         nothing for an irregular sea (``_regular_wave_frequency()`` None)."""
-        w_now = self._regular_wave_frequency()
+        rad = self.radiation
+        w_now = rad._regular_wave_frequency()
         if w_now is None:
             return
         if amplitude is not None:
-            self._set_wave_amplitude(checked_amplitude(amplitude))
+            rad._set_wave_amplitude(checked_amplitude(amplitude))
         if frequency is not None:
             w0 = _check_finite("wave_frequency", frequency, "rad/s")
             if w0 != w_now:
                 self._hull.check_frequency_and_speed(w0, self.forward_speed)
-                self._hold_phases()
-                self._set_wave_frequency(w0)
-
-    def _hold_phases(self):
-        """Keep the wave phases continuous through a change of speed or frequency (the
-        frequency model's phase is a state: nothing to do)."""
-
-    def _speed_changed(self, U):
-        """After a speed change (the memory model records it in its parameters)."""
+                rad._hold_phases()
+                rad._set_wave_frequency(w0)
 
     # -- state ----------------------------------------------------------------------------------
     @property
@@ -238,13 +306,11 @@ class SimulatorBase:
                              "pitch_velocity]")
         self._y = [float(q) for q in v]
 
-    def _start_at_rest(self, extra_states=None):
+    def _start_at_rest(self):
         """Time 0, the hull at rest in its running attitude, no external force, no clamped
-        lookups; ``extra_states``: the radiation model's own states at rest (None: none)."""
+        lookups (the radiation strategy sets its own states at rest)."""
         self.time = 0.0
         self._y = [0.0, 0.0, 0.0, 0.0]
-        if extra_states is not None:
-            self._Y = extra_states
         self._ext3 = self._ext5 = 0.0
         self.clamp_events = 0
 
@@ -278,9 +344,25 @@ class SimulatorBase:
         return dt
 
     def static_stiffness_problem(self):
-        """None, or why the current speed is refused (the memory model's static pitch
-        stiffness, fmu_src.memory_speed); the frequency model refuses none."""
-        return None
+        """None, or why the current speed is refused (the radiation strategy's)."""
+        return self.radiation.static_stiffness_problem()
+
+    def get_state(self):
+        """Full internal state as a plain, JSON-serialisable dict (the strategy's layout)."""
+        return self.radiation.get_state()
+
+    def set_state(self, s):
+        """Restore a state from :meth:`get_state` (dict) or :meth:`serialize_state` (bytes)."""
+        self.radiation.set_state(s)
+
+    def station_forces(self, detail=None):
+        """Per-station force densities at the current state (fmu_src.station_forces; the
+        strategy's; ``detail``: :meth:`outputs`'s force parts if the caller has them)."""
+        return self.radiation.station_forces(detail)
+
+    def wave_elevation(self, x=0.0, t=None):
+        """Incident (ramped) elevation at x [m] at time t (default now)."""
+        return self.radiation.wave_elevation(x, t)
 
     # -- hull -----------------------------------------------------------------------------------
     @property
@@ -330,13 +412,14 @@ class SimulatorBase:
         clearances NaN for a hull without a wet-deck (a monohull): the FMU built for such a
         database has no such variables (fmu_src.catamaran_slave.hull_variables)."""
         y3, y5, v3, v5 = self._y
-        d = self._detail()
+        rad = self.radiation
+        d = rad._detail()
         a3, a5 = d["heave_acceleration"], d["pitch_acceleration"]
         out = {"time": self.time, "heave": y3, "pitch": y5, "heave_velocity": v3,
                "pitch_velocity": v5}
         out.update(d)
         xb, xp = self._hull.x_bow, self.point_x
-        z0, zb, zp = self._elevations((0.0, xb, xp))
+        z0, zb, zp = rad._elevations((0.0, xb, xp))
         out["wave_elevation_cg"] = z0
         for name, x, zeta in (("bow", xb, zb), ("point", xp, zp)):   # a point moves xi3 - x xi5
             out[f"{name}_vertical_displacement"] = y3 - x * y5
@@ -344,15 +427,19 @@ class SimulatorBase:
             out[f"{name}_vertical_acceleration"] = a3 - x * a5
             out[f"{name}_relative_motion"] = zeta - (y3 - x * y5)
         out["point_wave_elevation"] = zp
-        out["encounter_frequency"], out["wavenumber"] = self._output_frequencies()
+        out["encounter_frequency"], out["wavenumber"] = rad._output_frequencies()
         out["dropped_wave_energy_fraction"] = self.dropped_energy_fraction
         loads = self._time_domain_loads()
         if loads is None:
             out.update(dict.fromkeys(LOAD_OUTPUTS, float("nan")))
         elif self.loads:
-            out.update(loads.outputs(self.station_forces(d), a3, a5, self._ext3, self._ext5,
+            out.update(loads.outputs(rad.station_forces(d), a3, a5, self._ext3, self._ext5,
                                      y3, y5, zb, zp))
         else:                                           # loads off: 0, the clearances kept
             out.update(dict.fromkeys(LOAD_OUTPUTS[:6], 0.0))
             out.update(zip(LOAD_OUTPUTS[6:], loads.clearances(y3, y5, zb, zp)))
         return {k: float(out[k]) for k in OUTPUT_NAMES}
+
+
+#: the name of the one simulator class before issue 19's composition (kept for imports)
+SimulatorBase = StripSimulator

@@ -102,9 +102,9 @@ def test_stabilised_split_that_clips_keeps_exact_resultants(shipped_db, monkeypa
     not an a33 density: it is spread uniformly and the resultants still hold.  The clip is
     provoked with mu = 3 (the shipped hull's added mass never reaches the default 0.3)."""
     import functools
-    import fmu_src.model as model
-    monkeypatch.setattr(model, "radiation_inertia_split",
-                        functools.partial(model.radiation_inertia_split, mu=3.0))
+    import fmu_src.radiation_frequency as frequency    # the frequency radiation strategy
+    monkeypatch.setattr(frequency, "radiation_inertia_split",
+                        functools.partial(frequency.radiation_inertia_split, mu=3.0))
     sim = Simulator(shipped_db, forward_speed=0.5, ramp_periods=1.0)
     _check_resultants(sim, shipped_db, {"forward_speed": 0.5})
     sf = sim.station_forces()
