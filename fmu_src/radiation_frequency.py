@@ -247,10 +247,11 @@ class FrequencyRadiation(RadiationModel):
     def _rhs(self, t, theta, y3, y5, v3, v5, X=None, detail=False):
         """Accelerations (heave, pitch) of eq. (25) at time t, wave phase theta (and None: no
         extra states; X unused)."""
+        sim = self.sim
         if t >= self._ramp_end:
-            zr = self.sim.wave_amplitude
+            zr = sim.wave_amplitude
         else:
-            zr = self.sim.wave_amplitude * self.sim._ramp(t)
+            zr = sim.wave_amplitude * sim._ramp(t)
         a = zr * math.cos(theta)
         b = zr * math.sin(theta)
         if self._linear:
@@ -265,7 +266,7 @@ class FrequencyRadiation(RadiationModel):
             h3 = H3 - self._h3_rest + HQ3 * y5 * y5
             h5 = H5 - self._h5_rest + (HL + HQ5 * y5) * y5
             if ncl:
-                self.sim.clamp_events += int(round(ncl))
+                sim.clamp_events += int(round(ncl))
         fk3 = f3c * a + f3s * b
         fk5 = f5c * a + f5s * b
         fd3 = d3c * a + d3s * b
@@ -288,8 +289,8 @@ class FrequencyRadiation(RadiationModel):
             fv3, fv5 = self._visc.force(y5, v3, v5, a, b)
         else:
             fv3 = fv5 = 0.0
-        r3 = fk3 + fd3 + h3 + self.sim._ext3 - B33 * v3 - B35 * v5 + k3 + fv3
-        r5 = fk5 + fd5 + h5 + self.sim._ext5 - B53 * v3 - B55 * v5 + k5 + fv5
+        r3 = fk3 + fd3 + h3 + sim._ext3 - B33 * v3 - B35 * v5 + k3 + fv3
+        r5 = fk5 + fd5 + h5 + sim._ext5 - B53 * v3 - B55 * v5 + k5 + fv5
         det = m11 * m22 - m12 * m21
         if not det > 0.0:
             raise SimulationError(f"singular or non-positive mass matrix at t = {t:.6g} s "
@@ -299,11 +300,11 @@ class FrequencyRadiation(RadiationModel):
         if not detail:
             return acc3, acc5, None
         d = force_detail(
-            acc3, acc5, (fk3, fk5), (fd3, fd5), (h3, h5), (self.sim._ext3, self.sim._ext5),
+            acc3, acc5, (fk3, fk5), (fd3, fd5), (h3, h5), (sim._ext3, sim._ext5),
             (-((m11 - M) * acc3 + m12 * acc5 + B33 * v3 + B35 * v5) + k3,
              -(m21 * acc3 + (m22 - I55) * acc5 + B53 * v3 + B55 * v5) + k5), (fv3, fv5),
             round(ncl), round(ncs),
-            zr / self.sim.wave_amplitude if self.sim.wave_amplitude > 0 else self.sim._ramp(t))
+            zr / sim.wave_amplitude if sim.wave_amplitude > 0 else sim._ramp(t))
         # for station_forces (not an output): what the "stabilised" split clips
         d["_clipped_inertia"] = (self._clipped_inertia(m11, m12, m22, A33_0, A35_0, A55_0)
                                  if self._stabilised else None)

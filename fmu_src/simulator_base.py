@@ -19,8 +19,10 @@ densities, once per output (fmu_src.time_domain_loads; never in the RK4 stages).
 """
 from __future__ import annotations
 
+import inspect
 import json
 import math
+import re
 
 import numpy as np
 
@@ -92,6 +94,10 @@ class RadiationModel:
     #: False t + h (the frequency model, as recorded in its regression matrix; the two differ
     #: in round-off only)
     _stage4_at_next_start = True
+    #: None, or ``validity_wave(t)`` -> (bound of |zeta|, elevation at the stations (function),
+    #: None or the steepness message (function)) for fmu_src.validity (the memory model's sea;
+    #: None: the validity check computes the regular wave's)
+    validity_wave = None
 
     def _hold_phases(self):
         """Keep the wave phases continuous through a change of speed or frequency (the
@@ -106,6 +112,31 @@ class RadiationModel:
         return None
 
 
+def _forward_strategy_names(cls, strategy):
+    """Give ``cls`` (the simulator's class) a property reading and writing the strategy's
+    attribute for every name of the strategy class ``strategy`` (its class attributes and
+    methods, and the ``self.<name>`` its source uses) that the simulator has not (its class's
+    names and what the strategy reaches as ``self.sim.<name>``): ``sim.fit`` is
+    ``sim.radiation.fit``.  Once per class; the instances' ``__dict__`` is never touched
+    (materialising it slows every attribute access of a small object in CPython 3.11)."""
+    if cls.__dict__.get("_forwarded_strategy") is strategy:
+        return
+    try:
+        src = "".join(inspect.getsource(c) for c in strategy.__mro__[:-1])
+    except (OSError, TypeError):        # no source (compiled only): the class's names only
+        src = ""
+    shared = set(re.findall(r"\bself\.sim\.([A-Za-z_]\w*)", src))
+    names = (set(dir(strategy)) | set(re.findall(r"\bself\.([A-Za-z_]\w*)", src))) - shared
+    for name in names:
+        if name.startswith("__") or name == "sim" or hasattr(cls, name):
+            continue
+        setattr(cls, name, property(
+            lambda s, n=name: getattr(s.radiation, n),
+            lambda s, v, n=name: setattr(s.radiation, n, v),
+            doc=f"The radiation strategy's ``{name}`` (self.radiation.{name})."))
+    cls._forwarded_strategy = strategy
+
+
 class StripSimulator:
     """The heave-pitch simulator; its radiation force is the strategy ``self.radiation``.
 
@@ -113,8 +144,9 @@ class StripSimulator:
     ``radiation_class(self, *args, **kwargs)`` (which sets the simulator's parameters, hull and
     state at rest).  The attributes of the strategy (its tables, sea, fit, stage functions,
     diagnostics) are read and written through the simulator too (``sim.fit``, ``sim._poles``,
-    ``sim.fused_stage = False``: the names the tests, studies and benchmarks use); the
-    simulator's own attributes are found first."""
+    ``sim.fused_stage = False``: the names the tests, studies and benchmarks use), by
+    properties of the simulator's class (:func:`_forward_strategy_names`; no ``__getattr__``:
+    it would keep CPython from specialising every attribute access of the simulator)."""
 
     #: share of the sea's energy the exciting forces leave out (a regular wave: none)
     dropped_energy_fraction = 0.0
@@ -122,8 +154,8 @@ class StripSimulator:
     start_from_linear = False
 
     def __init__(self, radiation, *args, **kwargs):
-        rad = radiation.__new__(radiation)
-        object.__setattr__(self, "radiation", rad)
+        _forward_strategy_names(type(self), radiation)
+        self.radiation = rad = radiation.__new__(radiation)
         rad.__init__(self, *args, **kwargs)
 
     @property
@@ -131,24 +163,16 @@ class StripSimulator:
         """"frequency" or "memory" (fmu_src.simulator.RADIATION_MODELS)."""
         return self.radiation.radiation_model
 
-    def __getattr__(self, name):
-        """An attribute the simulator does not have: the radiation strategy's."""
-        if name == "radiation" or name.startswith("__"):
-            raise AttributeError(name)
-        rad = self.__dict__.get("radiation")
-        if rad is None:
-            raise AttributeError(name)
-        return getattr(rad, name)
+    @property
+    def encounter_period(self):
+        """The encounter period [s] of the regular wave or of the spectral peak (the strategy's;
+        a property, read every step by the validity check)."""
+        return self.radiation.encounter_period
 
-    def __setattr__(self, name, value):
-        """A name of the radiation strategy (and not of the simulator) is set there."""
-        d = self.__dict__
-        rad = d.get("radiation")
-        if rad is not None and name not in d and (name in rad.__dict__
-                                                  or hasattr(type(rad), name)):
-            setattr(rad, name, value)
-        else:
-            object.__setattr__(self, name, value)
+    @property
+    def k(self):
+        """The wavenumber(s) [1/m] of the sea's components (the strategy's)."""
+        return self.radiation.k
 
     # -- ramp -----------------------------------------------------------------------------------
     def _ramp(self, t):

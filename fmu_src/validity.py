@@ -154,8 +154,9 @@ class ValidityMonitor:
         giving zeta at the stations and None or a function giving the steepness message.  The
         regular wave of a fmu_src.model.Simulator here; a SeaSimulator (a sum of components)
         provides them as ``validity_wave(t)``."""
-        if hasattr(sim, "validity_wave"):
-            return sim.validity_wave(t)
+        wave = sim.radiation.validity_wave     # the strategy's (None: the regular wave here)
+        if wave is not None:
+            return wave(t)
         zr = sim.wave_amplitude * sim._ramp(t)
         steep = None
         if 2.0 * sim.wave_amplitude * sim.k / (2.0 * math.pi) > BREAKING_STEEPNESS:   # H/lambda
