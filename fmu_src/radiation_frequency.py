@@ -16,29 +16,19 @@ import math
 import numpy as np
 
 from .database import SectionDatabase, load_database
+from .kinematics import wave_elevation
+from .hull_tables import (_COL, _Q, WAVE_COLUMNS, Y_NAMES, HullModel, LinearSystem,
+                          fractional_rows, lookup)
 from .physical_range import SimulationError, physical_range_of
-from .validity import ValidityMonitor
-from .viscous_damping import ViscousDamping
-from .simulator_base import RadiationModel, force_detail
-from .simulator_parameters import MODES, checked_forms, checked_motion_parameters
-from .station_forces import StationForces, strip_station_forces
+from .ranges import _check_finite
 from .section_densities import (diffraction, froude_krylov, hydrostatic, hydrostatic_linear,
                                 radiation, radiation_split_inertia, wave_factor)
-# the equation groups and the tables, one module per concern (issue 19), re-exported here: the
-# names other code imports from fmu_src.model stay importable from it
-from .kinematics import (encounter_frequency, instantaneous_draught, ramp_factor,  # noqa: F401
-                         wave_elevation, wave_number)
-from .strip_theory import radiation_inertia_split, strip_theory_coefficients  # noqa: F401
-from .exciting_forces import (FROUDE_KRYLOV_FORMS, exciting_force_coefficients,  # noqa: F401
-                              horizontal_froude_krylov_moment)
-from .hydrostatics import hydrostatic_coefficients, hydrostatic_force_terms  # noqa: F401
-from .ranges import (_check_choice, _check_finite, _fmt, checked_amplitude,  # noqa: F401
-                     checked_factor, checked_ramp_periods, checked_step_fraction,
-                     forward_speed_range, wave_frequency_range)
-from .hull_tables import (COLUMNS, INTEGRAL_KEYS, STATIC_COLUMNS, WAVE_COLUMNS,  # noqa: F401
-                          WEIGHT_ROWS, Y_NAMES, HullModel, LinearSystem, PreparedTables,
-                          _axis_weights, _COL, _Q, fractional_rows, integration_weights, lookup,
-                          output_operator, weight_rows)
+from .simulator_base import RadiationModel, force_detail
+from .simulator_parameters import checked_forms, checked_motion_parameters
+from .station_forces import StationForces, strip_station_forces
+from .strip_theory import radiation_inertia_split
+from .validity import ValidityMonitor
+from .viscous_damping import ViscousDamping
 
 __all__ = ["FrequencyRadiation", "RADIATION_FORMS", "STATE_VERSION"]
 
@@ -77,8 +67,8 @@ class FrequencyRadiation(RadiationModel):
         self._set_parameters(wave_amplitude, wave_frequency, forward_speed, mode, ramp_periods,
                              sinkage, trim, max_step_fraction, start_from_linear, point_x)
         self.sim._hull = HullModel(db, self.sim.sinkage, self.sim.trim, self._refinement,
-                               self._interpolation, froude_krylov_form, hull_interaction,
-                               excitation_form, radiation_speed_terms)
+                                   self._interpolation, froude_krylov_form, hull_interaction,
+                                   excitation_form, radiation_speed_terms)
         self.hull_interaction = hull_interaction
         self.excitation_form = excitation_form
         self.radiation_speed_terms = radiation_speed_terms
@@ -115,7 +105,8 @@ class FrequencyRadiation(RadiationModel):
         if self.viscous_damping == "off":
             return
         p = self._prep
-        v = ViscousDamping(self.sim._hull, self.sim.wave_frequency, self.sim.forward_speed, p.omega_e, p.k,
+        v = ViscousDamping(self.sim._hull, self.sim.wave_frequency, self.sim.forward_speed,
+                           p.omega_e, p.k,
                            self.viscous_damping_factor)
         if self._linear:
             beq, bv, cv, fv, _ = v.lorentz(self._lin, self.sim.wave_amplitude)
@@ -189,7 +180,8 @@ class FrequencyRadiation(RadiationModel):
             "state": list(self.sim._y), "external_force": [self.sim._ext3, self.sim._ext5],
             "wave_amplitude": self.sim.wave_amplitude, "wave_frequency": self.sim.wave_frequency,
             "forward_speed": self.sim.forward_speed, "mode": self.sim.mode,
-            "ramp_periods": self.sim.ramp_periods, "sinkage": self.sim.sinkage, "trim": self.sim.trim,
+            "ramp_periods": self.sim.ramp_periods, "sinkage": self.sim.sinkage,
+            "trim": self.sim.trim,
             "max_step_fraction": self.sim.max_step_fraction,
             "start_from_linear": self.sim.start_from_linear, "point_x": self.sim.point_x,
             "clamp_events": self.sim.clamp_events, "draught_refinement": self._refinement,
@@ -215,21 +207,23 @@ class FrequencyRadiation(RadiationModel):
                                  s["max_step_fraction"], s["start_from_linear"], s["point_x"])
             if (int(s["draught_refinement"]) != self._refinement
                     or s["draught_interpolation"] != self._interpolation
-                    or self.sim._hull.sinkage != self.sim.sinkage or self.sim._hull.trim != self.sim.trim
+                    or self.sim._hull.sinkage != self.sim.sinkage
+                    or self.sim._hull.trim != self.sim.trim
                     or s.get("froude_krylov_form", "complete") != self.sim._hull.froude_krylov_form
                     or s.get("hull_interaction", "full") != self.sim._hull.hull_interaction
                     or s.get("excitation_form", "paper") != self.sim._hull.excitation_form
-                    or s.get("radiation_speed_terms", "stf") != self.sim._hull.radiation_speed_terms):
+                    or s.get("radiation_speed_terms", "stf")
+                    != self.sim._hull.radiation_speed_terms):
                 self._refinement = int(s["draught_refinement"])
                 self._interpolation = s["draught_interpolation"]
                 self.froude_krylov_form = s.get("froude_krylov_form", "complete")
                 self.hull_interaction = s.get("hull_interaction", "full")
                 self.excitation_form = s.get("excitation_form", "paper")
                 self.radiation_speed_terms = s.get("radiation_speed_terms", "stf")
-                self.sim._hull = HullModel(self.sim.db, self.sim.sinkage, self.sim.trim, self._refinement,
-                                       self._interpolation, self.froude_krylov_form,
-                                       self.hull_interaction, self.excitation_form,
-                                       self.radiation_speed_terms)
+                self.sim._hull = HullModel(self.sim.db, self.sim.sinkage, self.sim.trim,
+                                           self._refinement, self._interpolation,
+                                           self.froude_krylov_form, self.hull_interaction,
+                                           self.excitation_form, self.radiation_speed_terms)
             if s["radiation_form"] not in RADIATION_FORMS:
                 raise ValueError(f"radiation_form {s['radiation_form']!r} is not one of "
                                  f"{RADIATION_FORMS}")

@@ -305,7 +305,8 @@ class MemoryRadiation(RadiationModel):
         fd = None
         if p["hull_interaction"] != "full" or p["excitation_form"] != "paper":
             # hook: per-component coefficient forms (fmu_src.sea_options), not in the hot path
-            fd = component_diffraction(self.sim.db, self.sim._hull, self.k, self.we, sea.frequency, U,
+            fd = component_diffraction(self.sim.db, self.sim._hull, self.k, self.we,
+                                       sea.frequency, U,
                                        p["hull_interaction"], p["excitation_form"])
         rows = excitation_tables(self.sim.db, self.sim._hull._pad, self.x, self.k, self.we,
                                  p["froude_krylov_form"], diffraction=fd)
@@ -502,7 +503,8 @@ class MemoryRadiation(RadiationModel):
         self.sim.params["forward_speed"] = U
 
     def _regular_wave_frequency(self):
-        return self.sim.params["wave_frequency"] if self.sim.params["sea_state"] == "regular" else None
+        p = self.sim.params
+        return p["wave_frequency"] if p["sea_state"] == "regular" else None
 
     def _set_wave_amplitude(self, amp):
         self.sim.params["wave_amplitude"] = amp
@@ -706,7 +708,8 @@ class MemoryRadiation(RadiationModel):
         C = self._C
         return self._stage_solution(t, f3 - C[0, 0] * y3 - C[0, 1] * y5 + self.sim._ext3,
                                     f5 - C[1, 0] * y3 - C[1, 1] * y5 + self.sim._ext5,
-                                    self._lin_ainf, m3, m5, v3, v5, v3 + self.sim.forward_speed * y5)
+                                    self._lin_ainf, m3, m5, v3, v5,
+                                    v3 + self.sim.forward_speed * y5)
 
     def _fast_stage(self):
         """The fused stage of the mode (None: the reference :meth:`_rhs`, with ``fused_stage``
@@ -777,7 +780,8 @@ class MemoryRadiation(RadiationModel):
         a5 = (m11 * r5 - m12 * r3) / det
         if not detail:
             return a3, a5, Yd
-        return force_detail(a3, a5, (f3k, f5k), (f3d, f5d), (h3, h5), (self.sim._ext3, self.sim._ext5),
+        return force_detail(a3, a5, (f3k, f5k), (f3d, f5d), (h3, h5),
+                            (self.sim._ext3, self.sim._ext5),
                             (rad3 - A0 * a3 + A1 * a5, rad5 + A1 * a3 - A2 * a5), (fv3, fv5),
                             ncl, ncs, self.sim._ramp(t))
 
@@ -841,7 +845,8 @@ class MemoryRadiation(RadiationModel):
             "time": self.sim.time, "t_ref": self._t_ref, "theta_ref": self._theta_ref.tolist(),
             "state": list(self.sim._y), "memory_re": self._Y.real.ravel().tolist(),
             "memory_im": self._Y.imag.ravel().tolist(),
-            "external_force": [self.sim._ext3, self.sim._ext5], "ramp_duration": self.sim._ramp_duration,
+            "external_force": [self.sim._ext3, self.sim._ext5],
+            "ramp_duration": self.sim._ramp_duration,
             "clamp_events": self.sim.clamp_events, "validity": self.sim.validity.get_state(),
         }
 
@@ -1058,7 +1063,8 @@ class MemoryRadiation(RadiationModel):
         ainf, _, m = self._rad_rest
         U = self.sim.forward_speed
         return static_stiffness_problem(
-            self.sim.params["memory_speed_terms"], U, U / math.sqrt(self.sim.db.g * self.sim.db.length),
+            self.sim.params["memory_speed_terms"], U,
+            U / math.sqrt(self.sim.db.g * self.sim.db.length),
             float(self._C[1, 1]), self._wb, ainf, zero_frequency_readout(ainf, m, self._poles))
 
     @property

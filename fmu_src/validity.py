@@ -154,15 +154,16 @@ class ValidityMonitor:
         giving zeta at the stations and None or a function giving the steepness message.  The
         regular wave of a fmu_src.model.Simulator here; a SeaSimulator (a sum of components)
         provides them as ``validity_wave(t)``."""
-        wave = sim.radiation.validity_wave     # the strategy's (None: the regular wave here)
+        rad = sim.radiation                     # its radiation strategy
+        wave = rad.validity_wave                # None: the regular wave, here
         if wave is not None:
             return wave(t)
         zr = sim.wave_amplitude * sim._ramp(t)
         steep = None
-        if 2.0 * sim.wave_amplitude * sim.k / (2.0 * math.pi) > BREAKING_STEEPNESS:   # H/lambda
+        if 2.0 * sim.wave_amplitude * rad.k / (2.0 * math.pi) > BREAKING_STEEPNESS:   # H/lambda
             def steep():
-                return breaking_steepness_problem(2.0 * sim.wave_amplitude, 2.0 * math.pi / sim.k)
-        return zr, (lambda: zr * np.cos(phase + sim.k * sim.hull.x)), steep
+                return breaking_steepness_problem(2.0 * sim.wave_amplitude, 2.0 * math.pi / rad.k)
+        return zr, (lambda: zr * np.cos(phase + rad.k * sim.hull.x)), steep
 
     def bind(self, db):
         """Deck and wet-deck heights of the database (inf where absent)."""
@@ -182,7 +183,7 @@ class ValidityMonitor:
         if new and self.mode == "error":
             raise ModelValidityError("outside the validity range of the model (validity = "
                                      "'error'; step not taken): " + "; ".join(new))
-        memory = sim.encounter_period
+        memory = sim.radiation.encounter_period
         active = {k: last for k, last in self.active.items() if t - last < memory}
         active.update((k, t) for k in found)
         self.active = active
