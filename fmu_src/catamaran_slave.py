@@ -9,7 +9,7 @@ instantiation and would otherwise leak a new class each time (issue 8, D9).
 
 One table (``VARIABLES``) gives every FMU variable: it registers the variables with pythonfmu and
 is used by the build to rewrite the modelDescription (units, ranges, ModelStructure).  The FMU
-variable names are the keys of :meth:`fmu_src.simulator_base.SimulatorBase.outputs` (outputs)
+variable names are the keys of :meth:`fmu_src.simulator_base.StripSimulator.outputs` (outputs)
 and the keyword arguments of :func:`fmu_src.simulator.make_simulator` (parameters): the slave
 drives either radiation model through that one interface.
 

@@ -46,7 +46,7 @@ from .ranges import forward_speed_range, wave_frequency_range
 
 PITCH_MAX = math.radians(45.0)
 
-#: the flags of the whole-step conditions (SimulatorBase.step: ANDed over the sub-steps)
+#: the flags of the whole-step conditions (StripSimulator.step: ANDed over the sub-steps)
 DRY, SUBMERGED = 1, 2
 
 

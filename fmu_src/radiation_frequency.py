@@ -152,7 +152,7 @@ class FrequencyRadiation(RadiationModel):
         self.sim._y = [(H[0] * e).real, (H[1] * e).real, (-1j * w * H[0] * e).real,
                    (-1j * w * H[1] * e).real]
 
-    # -- speed and wave changes (SimulatorBase.set_forward_speed, set_wave) -------------------
+    # -- speed and wave changes (StripSimulator.set_forward_speed, set_wave) -------------------
     def _check_new_speed(self, U):
         self.sim._hull.check_frequency_and_speed(self.sim.wave_frequency, U)
 
@@ -305,7 +305,7 @@ class FrequencyRadiation(RadiationModel):
         return d
 
     def _step_plan(self):
-        """What :meth:`SimulatorBase.step` needs: h_max = max_step_fraction T_e, the stage
+        """What :meth:`StripSimulator.step` needs: h_max = max_step_fraction T_e, the stage
         :meth:`_rhs` (no extra states), the phase rate omega_e and the phase now."""
         return (self.sim.max_step_fraction * self.encounter_period, self._rhs, None, None,
                 self.omega_e, self._phase, physical_range_of(self.sim), self.sim.wave_amplitude)

@@ -489,7 +489,7 @@ class MemoryRadiation(RadiationModel):
         return float(np.abs(zeta).max()), (lambda: zeta), self._steep
 
     # -- parameters -----------------------------------------------------------------------------
-    # -- speed and wave changes (SimulatorBase.set_forward_speed, set_wave) -------------------
+    # -- speed and wave changes (StripSimulator.set_forward_speed, set_wave) -------------------
     def _check_new_speed(self, U):
         _, uhi = forward_speed_range(self.sim.db)
         if not 0.0 <= U <= uhi * (1 + 1e-9):
@@ -786,7 +786,7 @@ class MemoryRadiation(RadiationModel):
                             ncl, ncs, self.sim._ramp(t))
 
     def _step_plan(self):
-        """What :meth:`SimulatorBase.step` needs: h_max (fmu_src/step_rule.py), the stage (the
+        """What :meth:`StripSimulator.step` needs: h_max (fmu_src/step_rule.py), the stage (the
         fused one of the mode, :meth:`_fast_stage`, or the reference :meth:`_rhs`), the
         per-pole memory states and their exponential RK4 coefficients (classical RK4 on them
         with ``exponential_memory`` False: the stage then gives N = X'), no regular-wave

@@ -8,8 +8,10 @@
   number of components, the regular wave being a sea of one, :class:`fmu_src.sea_simulator.
   SeaSimulator`.
 
-Both derive from :class:`fmu_src.simulator_base.SimulatorBase` (state, external force, state
-bytes, outputs written once) and have the same interface (step, outputs, get/set/serialize
+Both are the one simulator :class:`fmu_src.simulator_base.StripSimulator` (state, parameters,
+step driver, external force, state bytes, outputs written once) with the radiation strategy
+their ``__init__`` picks (fmu_src.radiation_frequency, fmu_src.radiation_memory), so they have
+the same interface (step, outputs, get/set/serialize
 state, set_forward_speed, set_wave, set_external_force, static_stiffness_problem,
 dropped_energy_fraction).  :func:`make_simulator` builds either from one set of parameters and
 :func:`configuration_problem` says why a combination is not allowed (one message, used by the

@@ -1,5 +1,5 @@
 """Time-domain vertical shear force, bending moment and wet-deck clearance of the simulators
-(issue 20; docs/loads.md s. 7): the outputs of :class:`fmu_src.simulator_base.SimulatorBase`
+(issue 20; docs/loads.md s. 7): the outputs of :class:`fmu_src.simulator_base.StripSimulator`
 from the simulator's per-station densities (``station_forces()``, fmu_src.station_forces),
 its accelerations and external force, and the database's weight curve, through
 :class:`fmu_src.section_loads.LoadOperator` (numpy only).
