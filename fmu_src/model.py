@@ -36,7 +36,7 @@ from .database import SectionDatabase, load_database
 from .physical_range import SimulationError, physical_range_of
 from .validity import ValidityMonitor
 from .viscous_damping import ViscousDamping
-from .simulator_base import OUTPUT_NAMES, StripSimulator  # noqa: F401
+from .simulator_base import OUTPUT_NAMES, StripSimulator, _strategy_signature  # noqa: F401
 from .simulator_parameters import MODES, checked_forms, checked_motion_parameters
 from .station_forces import StationForces, strip_station_forces
 from .section_densities import (diffraction, froude_krylov, hydrostatic, hydrostatic_linear,
@@ -117,17 +117,8 @@ class Simulator(StripSimulator):
 
     radiation_model = "frequency"
 
-    def __init__(self, db, wave_amplitude=0.03, wave_frequency=5.0, forward_speed=0.0,
-                 mode="quasi_nonlinear", ramp_periods=5.0, sinkage=0.0, trim=0.0,
-                 max_step_fraction=0.01, start_from_linear=False, point_x=0.0,
-                 draught_refinement=8, draught_interpolation="pchip",
-                 radiation_form="stabilised", froude_krylov_form="complete",
-                 viscous_damping="off", viscous_damping_factor=1.0, hull_interaction="full",
-                 excitation_form="paper", validity="warn", radiation_speed_terms="stf",
-                 on_validity_warning=None, load_x=None, loads=True):
-        super().__init__(
-            FrequencyRadiation, db, wave_amplitude, wave_frequency, forward_speed, mode,
-            ramp_periods, sinkage, trim, max_step_fraction, start_from_linear, point_x,
-            draught_refinement, draught_interpolation, radiation_form, froude_krylov_form,
-            viscous_damping, viscous_damping_factor, hull_interaction, excitation_form, validity,
-            radiation_speed_terms, on_validity_warning, load_x, loads)
+    def __init__(self, *args, **kwargs):
+        super().__init__(FrequencyRadiation, *args, **kwargs)
+
+    # the arguments, their order and defaults are the strategy's (written once, there)
+    __init__.__signature__ = _strategy_signature(FrequencyRadiation)

@@ -6,11 +6,11 @@ docs/time_domain.md).  The names other code imports from here are re-exported.
 from __future__ import annotations
 
 from .database import SectionDatabase, load_database  # noqa: F401
-from .memory_speed import MEMORY_SPEED_TERMS_DEFAULT
+from .memory_speed import MEMORY_SPEED_TERMS_DEFAULT  # noqa: F401
 from .radiation_memory import (MEMORY_INTEGRATOR_MISSING, RADIATION_MODELS,  # noqa: F401
                                SEA_OUTPUT_NAMES, SEA_STATE_VERSION, MemoryRadiation,
                                install_fits, radiation_fit)
-from .simulator_base import StripSimulator
+from .simulator_base import StripSimulator, _strategy_signature
 
 __all__ = ["SeaSimulator", "RADIATION_MODELS", "SEA_OUTPUT_NAMES", "radiation_fit",
            "install_fits"]
@@ -46,19 +46,8 @@ class SeaSimulator(StripSimulator):
     PARAMETERS = MemoryRadiation.PARAMETERS
     radiation_model = "memory"
 
-    def __init__(self, db, sea_state="regular", wave_amplitude=0.03, wave_frequency=5.0,
-                 significant_wave_height=0.0, peak_period=1.0, peak_enhancement=3.3,
-                 wave_seed=1, wave_components=150, wave_table="", forward_speed=0.0,
-                 mode="quasi_nonlinear", ramp_periods=5.0, sinkage=0.0, trim=0.0,
-                 max_step_fraction=0.02, point_x=0.0, froude_krylov_form="complete",
-                 validity="warn", viscous_damping="off", viscous_damping_factor=1.0,
-                 hull_interaction="full", excitation_form="paper", radiation_speed_terms="stf",
-                 memory_fit="smooth", memory_speed_terms=MEMORY_SPEED_TERMS_DEFAULT,
-                 on_validity_warning=None, load_x=None, loads=True):
-        super().__init__(
-            MemoryRadiation, db, sea_state, wave_amplitude, wave_frequency,
-            significant_wave_height, peak_period, peak_enhancement, wave_seed, wave_components,
-            wave_table, forward_speed, mode, ramp_periods, sinkage, trim, max_step_fraction,
-            point_x, froude_krylov_form, validity, viscous_damping, viscous_damping_factor,
-            hull_interaction, excitation_form, radiation_speed_terms, memory_fit,
-            memory_speed_terms, on_validity_warning, load_x, loads)
+    def __init__(self, *args, **kwargs):
+        super().__init__(MemoryRadiation, *args, **kwargs)
+
+    # the arguments, their order and defaults are the strategy's (written once, there)
+    __init__.__signature__ = _strategy_signature(MemoryRadiation)

@@ -22,7 +22,6 @@ from __future__ import annotations
 import inspect
 import json
 import math
-import re
 
 import numpy as np
 
@@ -89,6 +88,8 @@ class RadiationModel:
 
     #: "frequency" or "memory" (fmu_src.simulator.RADIATION_MODELS)
     radiation_model = None
+    #: the strategy's instance attributes that the simulator forwards (each strategy lists its)
+    INSTANCE_NAMES = ()
     #: the time of a sub-step's 4th stage: True the next sub-step's start t0 + (i + 1) h (t0 +
     #: dt for the last: the memory model's kept time terms are shared with the next stage 1);
     #: False t + h (the frequency model, as recorded in its regression matrix; the two differ
@@ -112,22 +113,22 @@ class RadiationModel:
         return None
 
 
+def _strategy_signature(strategy):
+    """The signature of ``strategy.__init__`` without its ``self`` and ``sim``: the arguments of
+    the thin subclass that picks it (``Simulator``, ``SeaSimulator``), written once."""
+    sig = inspect.signature(strategy.__init__)
+    return sig.replace(parameters=[p for n, p in sig.parameters.items() if n != "sim"])
+
+
 def _forward_strategy_names(cls, strategy):
     """Give ``cls`` (the simulator's class) a property reading and writing the strategy's
     attribute for every name of the strategy class ``strategy`` (its class attributes and
-    methods, and the ``self.<name>`` its source uses) that the simulator has not (its class's
-    names and what the strategy reaches as ``self.sim.<name>``): ``sim.fit`` is
+    methods, and its ``INSTANCE_NAMES``) that the simulator has not: ``sim.fit`` is
     ``sim.radiation.fit``.  Once per class; the instances' ``__dict__`` is never touched
     (materialising it slows every attribute access of a small object in CPython 3.11)."""
     if cls.__dict__.get("_forwarded_strategy") is strategy:
         return
-    try:
-        src = "".join(inspect.getsource(c) for c in strategy.__mro__[:-1])
-    except (OSError, TypeError):        # no source (compiled only): the class's names only
-        src = ""
-    shared = set(re.findall(r"\bself\.sim\.([A-Za-z_]\w*)", src))
-    names = (set(dir(strategy)) | set(re.findall(r"\bself\.([A-Za-z_]\w*)", src))) - shared
-    for name in names:
+    for name in set(dir(strategy)) | set(strategy.INSTANCE_NAMES):
         if name.startswith("__") or name == "sim" or hasattr(cls, name):
             continue
         setattr(cls, name, property(

@@ -69,3 +69,23 @@ def test_memory_model_refuses_a_statically_unstable_speed_through_the_interface(
     freq = make_simulator(shipped_db, radiation_model="frequency", forward_speed=U,
                           wave_frequency=3.0)
     assert freq.static_stiffness_problem() is None
+
+
+def test_each_strategy_lists_every_instance_attribute_the_simulator_forwards():
+    """StripSimulator forwards a strategy's attributes (``sim.fit`` is ``sim.radiation.fit``)
+    from the strategy's INSTANCE_NAMES: every ``self.<name>`` the strategy's source uses that is
+    not a class name and not the simulator's (``self.sim.<name>``) must be listed, or a write
+    through the simulator would land on the simulator instead of the strategy."""
+    import inspect
+    import re
+
+    from fmu_src.radiation_frequency import FrequencyRadiation
+    from fmu_src.radiation_memory import MemoryRadiation
+    for strategy in (FrequencyRadiation, MemoryRadiation):
+        src = "".join(inspect.getsource(c) for c in strategy.__mro__[:-1])
+        shared = set(re.findall(r"\bself\.sim\.([A-Za-z_]\w*)", src))
+        used = {n for n in re.findall(r"\bself\.([A-Za-z_]\w*)", src)
+                if not n.startswith("__")} - shared - set(dir(strategy)) - {"sim"}
+        assert used == set(strategy.INSTANCE_NAMES), (
+            strategy.__name__, sorted(used - set(strategy.INSTANCE_NAMES)),
+            sorted(set(strategy.INSTANCE_NAMES) - used))
