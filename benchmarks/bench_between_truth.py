@@ -121,11 +121,11 @@ def w0_of(we, U, g):
 def raos(sim, w0, coef):
     if isinstance(coef, str):
         return memory_raos(sim, w0, coefficients=coef)
-    fit, sim.fit = sim.fit, coef
+    fit, sim.radiation.fit = sim.radiation.fit, coef
     try:
         return memory_raos(sim, w0, coefficients="fit")
     finally:
-        sim.fit = fit
+        sim.radiation.fit = fit
 
 
 def compare(db, sim_of, j, rows, a_t, b_t, fns, extra=()):
@@ -196,10 +196,11 @@ def emulated_fit(D, aD, bD, a_inf, spacing=None, cap_weight=None):
 
 
 class LevelCoefficients:
-    """sim.fit's coefficients with the design-draught level (padded index j + 1) replaced by a
+    """sim.radiation.fit's coefficients with the design-draught level (padded index j + 1)
+    replaced by a
     fit (W, poles, a_inf) or by the linear interpolant of (D, aD, bD)."""
     def __init__(self, sim, j, fit=None, table=None):
-        self.f0, self.j, self.fit, self.table = sim.fit, j, fit, table
+        self.f0, self.j, self.fit, self.table = sim.radiation.fit, j, fit, table
 
     def coefficients(self, we):
         from fmu_src.memory_radiation import elementary_transforms

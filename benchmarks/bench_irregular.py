@@ -50,46 +50,46 @@ def per_call(fn, n, runs):
 
 
 def split(sim, n, runs):
-    """Per-stage cost [us] of the parts of the fused stage (SeaSimulator._rhs_fast): waves (the
+    """Per-stage cost [us] of the parts of the fused stage (MemoryRadiation._rhs_fast): waves (the
     time terms at a new time, the level indices, the station rows and their product with the
     time vector), radiation (memory read-out and state derivatives, a_inf sums) and the
     hydrostatic lookup; the rest of a step is RK4 bookkeeping, the 2x2 solve and validity."""
     t = sim.time
     y3, y5, v3, v5 = sim._y
-    X = sim._Y                              # the memory states per distinct pole (2, n_u)
-    sim._rhs_fast(t, y3, y5, v3, v5, X)
-    tt2 = sim._tt2
-    cs, dz, _ = sim._time_terms(t)
+    X = sim.radiation._Y                              # the memory states per distinct pole (2, n_u)
+    sim.radiation._rhs_fast(t, y3, y5, v3, v5, X)
+    tt2 = sim.radiation._tt2
+    cs, dz, _ = sim.radiation._time_terms(t)
 
     def waves():
-        sim._cache_t = None                 # a new time: cos, elevation, the wave product
-        c, z, _ = sim._time_terms(t)
-        d = sim.x * y5
+        sim.radiation._cache_t = None                 # a new time: cos, elevation, the wave product
+        c, z, _ = sim.radiation._time_terms(t)
+        d = sim.radiation.x * y5
         d += z
         d -= y3
-        u = np.interp(d, sim._levels, sim._lev_index)
-        j = np.minimum(u.astype(np.intp), sim._levels.size - 2)
+        u = np.interp(d, sim.radiation._levels, sim.radiation._lev_index)
+        j = np.minimum(u.astype(np.intp), sim.radiation._levels.size - 2)
         np.subtract(u, j, out=tt2[1::2])
-        R, _ = sim._station_rows(j, c, t)
+        R, _ = sim.radiation._station_rows(j, c, t)
         tt2.dot(R.reshape(tt2.size, 2)).tolist()
 
     def radiation():
-        _, G2 = sim._station_rows(np.array(sim._jc), cs, t)
-        tt = sim._tt
-        np.multiply(tt2, sim._xneg2, out=tt[1])
+        _, G2 = sim.radiation._station_rows(np.array(sim.radiation._jc), cs, t)
+        tt = sim.radiation._tt
+        np.multiply(tt2, sim.radiation._xneg2, out=tt[1])
         c = tt.dot(G2)
         c[0, :7].tolist()
         (c[:, 7:].reshape(2, 2, -1).transpose(1, 0, 2).reshape(2, -1)
          .dot(X.view(float).reshape(-1)).tolist())
         N = np.array(((v3 + sim.forward_speed * y5,), (v5,)))
-        Xd = sim._poles * X
+        Xd = sim.radiation._poles * X
         Xd += N
 
     def hydrostatics():
-        sim._hydrostatic_terms(y3, y5)
+        sim.radiation._hydrostatic_terms(y3, y5)
     out = (per_call(waves, n, runs), per_call(radiation, n, runs),
            per_call(hydrostatics, n, runs))
-    sim._invalidate_caches()
+    sim.radiation._invalidate_caches()
     return out
 
 
@@ -110,10 +110,11 @@ def main():
                        wave_components=a.components, forward_speed=U, mode="quasi_nonlinear",
                        max_step_fraction=0.15, ramp_periods=2)
     setup = time.perf_counter() - t0
-    h = sim._hmax
+    h = sim.radiation._hmax
     print(f"database: {db.x.size} stations x {sim.hull.levels.size} draught levels, "
-          f"{a.components} components, memory states {sim._Y.shape} complex (per pole), "
-          f"fit {sim.fit.seconds:.2f} s (at load), setup {setup:.2f} s, internal step {h:.4f} s")
+          f"{a.components} components, memory states {sim.radiation._Y.shape} complex (per pole), "
+          f"fit {sim.radiation.fit.seconds:.2f} s (at load), setup {setup:.2f} s, "
+          f"internal step {h:.4f} s")
     while sim.time < 10 * tp:
         sim.step(h)
     at10 = sim.get_state()
@@ -129,9 +130,9 @@ def main():
         sim.set_state(at1000)
         c1000.append(per_call(lambda: sim.step(h), a.steps, a.runs))
         sim.set_state(at10)
-        sim.fused_stage = False           # the reference stage (the equations as written)
+        sim.radiation.fused_stage = False           # the reference stage (the equations as written)
         cref.append(per_call(lambda: sim.step(h), a.steps, a.runs))
-        sim.fused_stage = True
+        sim.radiation.fused_stage = True
     ratio = statistics.median(x / b for x, b in zip(c10, cb))
     ratio_ref = statistics.median(r / x for x, r in zip(c10, cref))
     c10, c1000, cref, cb = (statistics.median(v) for v in (c10, c1000, cref, cb))
@@ -143,7 +144,7 @@ def main():
           f"{a.rounds} interleaved ratios)")
     print(f"one QNL RK4 step, irregular + memory, t = 1000 Tp: {c1000:8.1f} us  "
           f"(ratio t=1000/t=10: {c1000 / c10:.3f})")
-    print(f"the same step with the reference stage (SeaSimulator._rhs): {cref:8.1f} us "
+    print(f"the same step with the reference stage (MemoryRadiation._rhs): {cref:8.1f} us "
           f"(fused stage {ratio_ref:.2f} x faster)")
     print(f"baseline: regular wave, frequency-domain radiation step:     {cb:8.1f} us")
     print(f"split per stage (4 per step): waves {w:.1f} us at a new time (2 of the 4 stages; "

@@ -55,7 +55,7 @@ def _run(sim, steps):
 
 def _loads_alone(sim, steps):
     loads = sim._time_domain_loads()
-    d = sim._detail()
+    d = sim.radiation._detail()
     y3, y5 = sim._y[:2]
     t0 = time.perf_counter()
     for _ in range(steps):

@@ -71,16 +71,16 @@ def highpass(form):
 def growth(sim, wc):
     """Growth rate of sim ("stf"), with the xi5 input of the memory states high-passed at wc:
     the reduced realisation plus the low-pass state l' = wc (xi5 - l), the input xi5 - l."""
-    A, _ = sim.reduced_state_matrix()
+    A, _ = sim.radiation.reduced_state_matrix()
     if wc <= 0:
-        return float(max(np.linalg.eigvals(A).real.max(), np.real(sim._poles).max()))
+        return float(max(np.linalg.eigvals(A).real.max(), np.real(sim.radiation._poles).max()))
     n = A.shape[0]
     B = np.zeros((n + 1, n + 1))
     B[:n, :n] = A
-    rows = 4 + np.arange(sim._poles.size)     # Re Y_a, driven by U xi5 (column 1) and xi3'
+    rows = 4 + np.arange(sim.radiation._poles.size)  # Re Y_a, driven by U xi5 (column 1), xi3'
     B[rows, n] = -B[rows, 1]
     B[n, 1], B[n, n] = wc, -wc
-    return float(max(np.linalg.eigvals(B).real.max(), np.real(sim._poles).max()))
+    return float(max(np.linalg.eigvals(B).real.max(), np.real(sim.radiation._poles).max()))
 
 
 def make_sim(db, form, U, fits):
@@ -90,10 +90,10 @@ def make_sim(db, form, U, fits):
     if form == "bounded_lf":
         if "b" not in fits:
             fits["b"] = bounded_fit(db, sim)
-        sim.fit = fits["b"]
-        sim._radiation_tables()
-        sim._prepare_speed()
-        sim._Y = np.zeros((2, sim._poles.size), dtype=complex)
+        sim.radiation.fit = fits["b"]
+        sim.radiation._radiation_tables()
+        sim.radiation._prepare_speed()
+        sim.radiation._Y = np.zeros((2, sim.radiation._poles.size), dtype=complex)
     return sim
 
 
@@ -176,11 +176,11 @@ def rao_differences(sim, U, lo, hi, coefficients):
         if coefficients == "fit":
             hf = memory_raos(sim, w0, coefficients="fit")
         else:
-            fit, sim.fit = sim.fit, coefficients
+            fit, sim.radiation.fit = sim.radiation.fit, coefficients
             try:
                 hf = memory_raos(sim, w0, coefficients="fit")
             finally:
-                sim.fit = fit
+                sim.radiation.fit = fit
         hd = memory_raos(sim, w0, coefficients="database")
         cell = []
         for a, b in zip(hf, hd):

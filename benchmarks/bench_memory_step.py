@@ -9,7 +9,7 @@ step ("expo"), the rule of fmu_src/step_rule.py ("rule", exponential) and given 
         [--fraction 0.15] [--cases 1.4@0.226,...] [--cost] [--native BEFORE.fmu AFTER.fmu]
 
 Without a database the one `python build.py` cached (.cache/databases/, the newest) is used.
-The internal step is set by overriding SeaSimulator._hmax after construction, the communication
+The internal step is set by overriding MemoryRadiation._hmax after construction, the communication
 step equals h (one sub-step) for the run and h for the reference (four sub-steps of h/4), so
 both records are sampled at the same times.
 """
@@ -42,15 +42,16 @@ def shipped_database():
 def step_before(sim):
     """The rule before issue 21 (classical RK4 on every state): max_step_fraction 2 pi /
     max(the highest omega_e of the forced components, |p|max / 2)."""
-    wmax = max(float(sim.we[sim._forced].max(initial=0.0)), float(np.abs(sim._poles).max()) / 2)
+    rad = sim.radiation
+    wmax = max(float(rad.we[rad._forced].max(initial=0.0)), float(np.abs(rad._poles).max()) / 2)
     return sim.params["max_step_fraction"] * 2.0 * math.pi / wmax
 
 
 def run(db, h, sub, duration, exponential=True, **kw):
     """(heave, pitch records at t = h, 2h, ..., CPU seconds) with internal step h/sub."""
     sim = SeaSimulator(db, **kw)
-    sim.exponential_memory = exponential
-    sim._hmax = h / sub * (1 + 1e-12)
+    sim.radiation.exponential_memory = exponential
+    sim.radiation._hmax = h / sub * (1 + 1e-12)
     n = int(round(duration / h))
     out = np.empty((n, 2))
     t0 = time.process_time()
@@ -76,8 +77,8 @@ def step_cost(db, runs=7, steps=200):
     sims = {}
     for expo in (True, False):
         sims[expo] = SeaSimulator(db, **kw)
-        sims[expo].exponential_memory = expo
-        sims[expo]._hmax = 0.02 * (1 + 1e-12)
+        sims[expo].radiation.exponential_memory = expo
+        sims[expo].radiation._hmax = 0.02 * (1 + 1e-12)
         for _ in range(50):
             sims[expo].step(0.02)
     t = {True: [], False: []}
@@ -176,7 +177,7 @@ def main(argv=None):
                       max_step_fraction=args.fraction, forward_speed=fn * vs)
             sim0 = SeaSimulator(db, **kw)
             rules = ([("before", step_before(sim0), False), ("expo", step_before(sim0), True),
-                      ("rule", sim0._hmax, True)] + [("given", h, True) for h in extra])
+                      ("rule", sim0.radiation._hmax, True)] + [("given", h, True) for h in extra])
             for name, h, expo in rules:
                 try:
                     a, ca, _ = run(db, h, 1, args.duration, expo, **kw)

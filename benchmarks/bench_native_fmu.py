@@ -234,7 +234,7 @@ def sea_benchmark(build, database, db, U, runs, steps):
     sea = {"sea_state": "jonswap", "significant_wave_height": 0.06, "peak_period": tp,
            "wave_components": 150, "max_step_fraction": 0.15, "ramp_periods": 2.0}
     sim = SeaSimulator(db, forward_speed=U, mode="quasi_nonlinear", **sea)
-    h = sim._hmax * (1 - 1e-6)                        # exactly one internal RK4 step
+    h = sim.radiation._hmax * (1 - 1e-6)                        # exactly one internal RK4 step
     params = dict(sea, radiation_model="memory", forward_speed=U)
     speeds = (U, 0.9 * U)
     res = {k: [] for k in ("n10", "n1000", "raw10", "raw1000", "nconst", "nspeed", "p10",
@@ -245,8 +245,9 @@ def sea_benchmark(build, database, db, U, runs, steps):
                 "native": build.build_native_fmu(database, tmp / "dist")}
         b = {k: Bench(f, hosts.extract_fmu(f, tmp / k), params) for k, f in fmus.items()}
         print(f"\nirregular sea: JONSWAP Hs 0.06 m, Tp {tp:.4g} s, 150 components, memory "
-              f"radiation ({sim.memory_state.shape[0]} stations x {sim.memory_state.shape[1]} "
-              f"states, {sim._Y.size} per pole in Python), QNL, Fn "
+              f"radiation ({sim.radiation.memory_state.shape[0]} stations x "
+              f"{sim.radiation.memory_state.shape[1]} "
+              f"states, {sim.radiation._Y.size} per pole in Python), QNL, Fn "
               f"{FN}; doStep = one RK4 step of {h:.4g} s; {runs} runs", flush=True)
         nat = b["native"].open("sea")
         b["native"].init(nat)
@@ -328,7 +329,7 @@ def sea_options_benchmark(build, database, db, U, runs, steps):
     tp = 2 * math.pi / 4.5
     sea = {"sea_state": "jonswap", "significant_wave_height": 0.06, "peak_period": tp,
            "wave_components": 150, "max_step_fraction": 0.15, "ramp_periods": 2.0}
-    h = SeaSimulator(db, forward_speed=U, **sea)._hmax * (1 - 1e-6)   # one internal RK4 step
+    h = SeaSimulator(db, forward_speed=U, **sea).radiation._hmax * (1 - 1e-6)  # one RK4 step
     cases = {"validity ignore": {"validity": "ignore"}, "validity warn (default)": {},
              "viscous_damping on": {"validity": "ignore", "viscous_damping": "on"},
              "hull_interaction none": {"validity": "ignore", "hull_interaction": "none"},

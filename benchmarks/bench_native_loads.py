@@ -55,7 +55,8 @@ def main(argv=None):
     tp = 2 * math.pi / 4.5
     sea = {"sea_state": "jonswap", "significant_wave_height": 0.06, "peak_period": tp,
            "wave_components": 150, "max_step_fraction": 0.15, "ramp_periods": 2.0}
-    h_s = SeaSimulator(db, forward_speed=U, mode="quasi_nonlinear", **sea)._hmax * (1 - 1e-6)
+    h_s = SeaSimulator(db, forward_speed=U, mode="quasi_nonlinear",
+                       **sea).radiation._hmax * (1 - 1e-6)
     cases = {"frequency, 10 RK4 steps / doStep": (freq, 10 * h_f, 1),
              "frequency, 1 RK4 step / doStep": (freq, h_f, 1),
              "memory JONSWAP 150 comp., 1 RK4 step / doStep":

@@ -56,11 +56,16 @@ CASE = dict(sea_state="jonswap", significant_wave_height=0.06, peak_period=2 * m
             ramp_periods=2)
 
 
+def strategy(sim):
+    """The radiation strategy of ``sim`` (issue 19: ``sim.radiation``; older trees: sim)."""
+    return getattr(sim, "radiation", sim)
+
+
 def make(module, path):
     db = module.load_database(path)
     sim = module.SeaSimulator(db, forward_speed=0.226 * math.sqrt(db.g * db.length), **CASE)
     tp = CASE["peak_period"]
-    h = sim._hmax
+    h = strategy(sim)._hmax
     while sim.time < 10 * tp:
         sim.step(h)
     return sim, h, sim.get_state()
@@ -80,12 +85,13 @@ def per_step(sim, h, state, n, runs):
 
 
 def split(sim, h, state, n):
-    """Cost per step [us] of the stage's equation groups (SeaSimulator._stage_fused, before
+    """Cost per step [us] of the stage's equation groups (MemoryRadiation._stage_fused, before
     issue 21 item 2 _rhs_fast with the memory-state derivatives; timed
     group by group with CPU-time timers around its own calls) and of the rest of the step."""
     T = defaultdict(int)
     pc = time.thread_time_ns     # CPU time of this thread (the machine is shared)
-    orig = {name: getattr(sim, name) for name in
+    rad = strategy(sim)
+    orig = {name: getattr(rad, name) for name in
             ("_time_terms", "_station_rows", "_hydrostatic_terms")}
 
     def timed(name, label):
@@ -97,25 +103,25 @@ def split(sim, h, state, n):
             T[label] += pc() - t0
             return r
         return g
-    name = "_stage_fused" if hasattr(sim, "_stage_fused") else "_rhs_fast"   # older trees
-    fused = getattr(sim, name)
-    sim._time_terms = timed("_time_terms", "wave phases + elevations (2 new times per step)")
-    sim._station_rows = timed("_station_rows", "station rows: gather + wave product")
-    sim._hydrostatic_terms = timed("_hydrostatic_terms", "hydrostatics")
+    name = "_stage_fused" if hasattr(rad, "_stage_fused") else "_rhs_fast"   # older trees
+    fused = getattr(rad, name)
+    rad._time_terms = timed("_time_terms", "wave phases + elevations (2 new times per step)")
+    rad._station_rows = timed("_station_rows", "station rows: gather + wave product")
+    rad._hydrostatic_terms = timed("_hydrostatic_terms", "hydrostatics")
 
     def stage(*a):
         t0 = pc()
         r = fused(*a)
         T["stage total"] += pc() - t0
         return r
-    setattr(sim, name, stage)
+    setattr(rad, name, stage)
     sim.set_state(state)
     t0 = pc()
     for _ in range(n):
         sim.step(h)
     total = (pc() - t0) / n / 1e3
     for k in list(orig) + [name]:
-        delattr(sim, k)
+        delattr(rad, k)
     out = {k: v / n / 1e3 for k, v in T.items()}
     inner = sum(v for k, v in out.items() if k != "stage total")
     out["stage: level index, memory force, a_inf sums, 2x2 solve"] = out.pop("stage total") - inner
@@ -141,16 +147,17 @@ def main():
     if a.before:
         sims["before"] = make(package_at(a.before, tmp.name), path)
         s0, s1 = sims["after"][0], sims["before"][0]
-        X0, X1 = s0.memory_state, s1.memory_state       # per station in both layouts
+        X0, X1 = strategy(s0).memory_state, strategy(s1).memory_state   # per station, both layouts
         same = s0._y == s1._y and np.array_equal(X0, X1)
         dy = max(abs(p - q) / max(abs(q), 1e-300) for p, q in zip(s0._y, s1._y))
         dX = np.abs(X0 - X1).max() / np.abs(X1).max()
         print(f"state after 10 Tp: {'bit-identical' if same else 'different'} (largest "
               f"relative change: rigid-body state {dy:.3g}, memory states {dX:.3g})")
     sim, h, st = sims["after"]
-    print(f"{path.name if hasattr(path, 'name') else path}: {sim.x.size} stations x "
-          f"{sim.hull.levels.size} levels, {sim.we.size} components, memory states "
-          f"{getattr(sim, '_Y', getattr(sim, '_X', None)).shape}, internal step {h:.4f} s")
+    rad = strategy(sim)
+    print(f"{path.name if hasattr(path, 'name') else path}: {rad.x.size} stations x "
+          f"{sim.hull.levels.size} levels, {rad.we.size} components, memory states "
+          f"{getattr(rad, '_Y', getattr(rad, '_X', None)).shape}, internal step {h:.4f} s")
     from fmu_src.model import Simulator
     base = Simulator(sim.db, wave_amplitude=0.03, wave_frequency=4.5,
                          forward_speed=sim.forward_speed, mode="quasi_nonlinear")

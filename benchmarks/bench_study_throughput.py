@@ -95,7 +95,7 @@ def main(argv=None):
                        wave_seed=1, forward_speed=u, mode="linear",
                        max_step_fraction=settings.max_step_fraction)
     t0 = time.perf_counter()
-    spectral_std(db, settings, IrregularCase(u, HS, TP, "linear", 1), sim.sea, sim)
+    spectral_std(db, settings, IrregularCase(u, HS, TP, "linear", 1), sim.radiation.sea, sim)
     t_ref = time.perf_counter() - t0
 
     # the stepping alone, in this process: one case's 60 s at the sample interval

@@ -55,7 +55,7 @@ class BaselineStepper:
     def __init__(self, sim: Simulator):
         self.sim = sim
         hull = sim.hull
-        prep = sim._prep
+        prep = sim.radiation._prep
         self.x = hull.x
         self.n = hull.n_x
         self.grid = prep.grid
@@ -68,7 +68,7 @@ class BaselineStepper:
         self.w = prep.omega_e
         self.rows = weight_rows(self.x, self.k)
         self.hull = hull
-        y = dict(zip(("h3", "h5"), (sim._h3_rest, sim._h5_rest)))
+        y = dict(zip(("h3", "h5"), (sim.radiation._h3_rest, sim.radiation._h5_rest)))
         self.h3_rest, self.h5_rest = y["h3"], y["h5"]
 
     def rhs(self, t, theta, s):
@@ -147,7 +147,7 @@ def count_calls_per_stage(sim):
     y3, y5, v3, v5 = sim.state
     sys.setprofile(prof)
     try:
-        sim._rhs(sim.time, sim._phase, y3, y5, v3, v5)
+        sim.radiation._rhs(sim.time, sim.radiation._phase, y3, y5, v3, v5)
     finally:
         sys.setprofile(None)
     return calls
@@ -195,7 +195,7 @@ def main(argv=None):
     ref.step(3 * Te)
     base = BaselineStepper(ref)
     s = ref.state.copy()
-    t, th = ref.time, ref._phase
+    t, th = ref.time, ref.radiation._phase
     bt = []
     for _ in range(max(1, a.runs // 2)):
         t0 = time.perf_counter()

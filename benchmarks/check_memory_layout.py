@@ -59,7 +59,7 @@ def main():
             for _ in range(12):
                 sim.step(0.05)
             st = sim.get_state()
-            X = sim.memory_state
+            X = sim.radiation.memory_state
             st.update(version=1, memory_re=X.real.ravel().tolist(),
                       memory_im=X.imag.ravel().tolist())
             ref.set_state(st)
@@ -79,7 +79,7 @@ def main():
                                            max(abs(p - q) / abs(q) for p, q in
                                                zip(nxt._y, ref._y)))
             worst["one step: memory states"] = max(worst.get("one step: memory states", 0.0),
-                                                   relative(nxt.memory_state, ref._X))
+                                                   relative(nxt.radiation.memory_state, ref._X))
         top = sorted(worst.items(), key=lambda kv: -kv[1])[:3]
         print(f"{name:24s} " + ", ".join(f"{k} {v:.2g}" for k, v in top), flush=True)
 

@@ -188,9 +188,9 @@ def spectral_std(db, settings, case, sea=None, sim=None):
                         lambda: memory_raos(sim, w, coefficients="database"))
         out["heave_std_spectral_form"] = math.sqrt(np.trapezoid(np.abs(h3) ** 2 * S, w))
         out["pitch_std_spectral_form"] = math.sqrt(np.trapezoid(np.abs(h5) ** 2 * S, w))
-        forced = sim._forced                  # the components that exert a force
-        a2 = sim.sea.amplitude[forced] ** 2 / 2.0
-        wf = sim.sea.frequency[forced]
+        forced = sim.radiation._forced                  # the components that exert a force
+        a2 = sim.radiation.sea.amplitude[forced] ** 2 / 2.0
+        wf = sim.radiation.sea.frequency[forced]
         for q, h in zip(("heave", "pitch"), cached(
                 "memory_raos_fit", db, (frequencies_key(wf), simulator_key(sim)),
                 lambda: memory_raos(sim, wf))):
@@ -315,7 +315,7 @@ def simulate_irregular_case(case: IrregularCase, settings: IrregularSettings, da
     values["bow_draught"] = d_bow
     values["bow_freeboard"] = float(hull.levels[-1]) - d_bow
     values["dropped_wave_energy_fraction"] = float(sim.dropped_energy_fraction)
-    values.update(spectral_std(sim.db, settings, case, sim.sea, sim))
+    values.update(spectral_std(sim.db, settings, case, sim.radiation.sea, sim))
     Te = sim.encounter_period
     dt = float(settings.sample_interval)
     t_start = (settings.ramp_periods + settings.settle_periods) * Te
@@ -666,7 +666,7 @@ def write_page(sw: IrregularSweep, ds, out: Path, seconds,
     from fmu_src.sea_simulator import SeaSimulator
     sea = SeaSimulator(db, sea_state="jonswap", significant_wave_height=hs, peak_period=tp,
                        wave_seed=seed, peak_enhancement=sw.settings.peak_enhancement,
-                       wave_components=sw.settings.wave_components).sea
+                       wave_components=sw.settings.wave_components).radiation.sea
     lo_db = wave_frequency_range(db, 0.0)[0]     # the lowest component the forces use
     j = int(np.argmin(np.where(sea.frequency >= lo_db, sea.frequency, np.inf)))
     h = float(np.abs(linear_raos(db, [sea.frequency[j]], 0.0).heave[0]))

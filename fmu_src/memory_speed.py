@@ -120,10 +120,11 @@ def memory_raos(sim, wave_frequencies, name=None, coefficients="fit", highpass=0
     U = sim.forward_speed
     w0 = np.atleast_1d(np.asarray(wave_frequencies, float))
     we = w0 + w0 * w0 / sim.db.g * U
-    j, t = sim._level_index(sim.hull.d_rest)
-    rows = np.arange(sim.x.size)
+    rad = sim.radiation                                        # its fit, stations, tables
+    j, t = rad._level_index(sim.hull.d_rest)
+    rows = np.arange(rad.x.size)
     if coefficients == "fit":
-        a_l, b_l = sim.fit.coefficients(we)                    # (n_x, n_lev, n_w)
+        a_l, b_l = rad.fit.coefficients(we)                    # (n_x, n_lev, n_w)
     elif coefficients == "database":
         pad = sim.hull._pad
         om = sim.db.omega
@@ -134,11 +135,11 @@ def memory_raos(sim, wave_frequencies, name=None, coefficients="fit", highpass=0
         raise ValueError(f"coefficients = {coefficients!r} is not one of ('fit', 'database')")
     a_r = (1 - t)[:, None] * a_l[rows, j] + t[:, None] * a_l[rows, j + 1]
     b_r = (1 - t)[:, None] * b_l[rows, j] + t[:, None] * b_l[rows, j + 1]
-    ainf = sim._rad_rest[0]
+    ainf = rad._rad_rest[0]
     H = np.empty((w0.size, 2), complex)
     for i, w in enumerate(w0):
         s = sim.hull.linear_system(float(w), U)
-        H[i] = formulation_system(s, name, sim._wb, sim.x, a_r[:, i], b_r[:, i], ainf,
+        H[i] = formulation_system(s, name, rad._wb, rad.x, a_r[:, i], b_r[:, i], ainf,
                                   highpass).response()
     return H[:, 0], H[:, 1]
 

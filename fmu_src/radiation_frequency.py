@@ -42,15 +42,6 @@ class FrequencyRadiation(RadiationModel):
     simulator (the one back-reference: its state, parameters, hull, ramp)."""
 
     radiation_model = "frequency"
-    #: the instance attributes this strategy sets, read and written through the simulator
-    #: too (StripSimulator forwards them with its class's names; listed, not derived at run
-    #: time; tests/test_simulator_factory.py checks the list against the source)
-    INSTANCE_NAMES = (
-        "_h3_rest", "_h5_rest", "_inertia", "_interpolation", "_lin", "_lin_coeffs",
-        "_linear", "_mass", "_phase", "_prep", "_ramp_end", "_refinement", "_rest_cache",
-        "_stabilised", "_visc", "_w2", "encounter_period", "excitation_form",
-        "froude_krylov_form", "hull_interaction", "k", "omega_e", "radiation_form",
-        "radiation_speed_terms", "viscous_damping", "viscous_damping_factor")
     _stage4_at_next_start = False       # StripSimulator.step: the 4th stage at t + h
 
     def __init__(self, sim, db, wave_amplitude=0.03, wave_frequency=5.0, forward_speed=0.0,

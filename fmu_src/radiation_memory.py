@@ -135,19 +135,6 @@ class MemoryRadiation(RadiationModel):
     exponential_memory = True
     _preparing = False
     radiation_model = "memory"
-    #: the instance attributes this strategy sets, read and written through the simulator
-    #: too (StripSimulator forwards them with its class's names; listed, not derived at run
-    #: time; tests/test_simulator_factory.py checks the list against the source)
-    INSTANCE_NAMES = (
-        "_C", "_E", "_G", "_G2", "_Gw", "_Gw2", "_L", "_Md", "_R2", "_Rbuf", "_Rflat",
-        "_Rt", "_Y", "_Y_rest", "_amp2", "_cache_t", "_drag", "_etd", "_fast_rows",
-        "_fast_wave", "_fit_speed", "_forced", "_h3_rest", "_h5_rest", "_hmax", "_hs",
-        "_hs_rest", "_i0", "_inertia", "_jc", "_lev_index", "_levels", "_lin_ainf",
-        "_lin_mem", "_lin_wave", "_mass", "_nr", "_peak_we", "_phase0", "_pole_index",
-        "_poles", "_rad_rest", "_rad_table", "_readout_u", "_row0", "_row0l", "_speed_form",
-        "_static", "_steep", "_swap", "_t_ref", "_theta_ref", "_tt", "_tt2", "_uq",
-        "_wave_table", "_wb", "_wbuf", "_we2", "_wxx", "_xneg", "_xneg2", "_yv", "_zmax",
-        "fit", "k", "k_peak", "omega_e", "omega_force", "sea", "we", "x")
 
     def __init__(self, sim, db, sea_state="regular", wave_amplitude=0.03, wave_frequency=5.0,
                  significant_wave_height=0.0, peak_period=1.0, peak_enhancement=3.3,

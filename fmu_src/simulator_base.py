@@ -88,8 +88,6 @@ class RadiationModel:
 
     #: "frequency" or "memory" (fmu_src.simulator.RADIATION_MODELS)
     radiation_model = None
-    #: the strategy's instance attributes that the simulator forwards (each strategy lists its)
-    INSTANCE_NAMES = ()
     #: the time of a sub-step's 4th stage: True the next sub-step's start t0 + (i + 1) h (t0 +
     #: dt for the last: the memory model's kept time terms are shared with the next stage 1);
     #: False t + h (the frequency model, as recorded in its regression matrix; the two differ
@@ -120,34 +118,17 @@ def _strategy_signature(strategy):
     return sig.replace(parameters=[p for n, p in sig.parameters.items() if n != "sim"])
 
 
-def _forward_strategy_names(cls, strategy):
-    """Give ``cls`` (the simulator's class) a property reading and writing the strategy's
-    attribute for every name of the strategy class ``strategy`` (its class attributes and
-    methods, and its ``INSTANCE_NAMES``) that the simulator has not: ``sim.fit`` is
-    ``sim.radiation.fit``.  Once per class; the instances' ``__dict__`` is never touched
-    (materialising it slows every attribute access of a small object in CPython 3.11)."""
-    if cls.__dict__.get("_forwarded_strategy") is strategy:
-        return
-    for name in set(dir(strategy)) | set(strategy.INSTANCE_NAMES):
-        if name.startswith("__") or name == "sim" or hasattr(cls, name):
-            continue
-        setattr(cls, name, property(
-            lambda s, n=name: getattr(s.radiation, n),
-            lambda s, v, n=name: setattr(s.radiation, n, v),
-            doc=f"The radiation strategy's ``{name}`` (self.radiation.{name})."))
-    cls._forwarded_strategy = strategy
-
-
 class StripSimulator:
     """The heave-pitch simulator; its radiation force is the strategy ``self.radiation``.
 
     ``StripSimulator(radiation_class, *args, **kwargs)`` builds the strategy
     ``radiation_class(self, *args, **kwargs)`` (which sets the simulator's parameters, hull and
-    state at rest).  The attributes of the strategy (its tables, sea, fit, stage functions,
-    diagnostics) are read and written through the simulator too (``sim.fit``, ``sim._poles``,
-    ``sim.fused_stage = False``: the names the tests, studies and benchmarks use), by
-    properties of the simulator's class (:func:`_forward_strategy_names`; no ``__getattr__``:
-    it would keep CPython from specialising every attribute access of the simulator)."""
+    state at rest).  The strategy's own attributes (its tables, sea, fit, stage functions,
+    diagnostics) are the strategy's: ``sim.radiation.fit``, ``sim.radiation.sea``,
+    ``sim.radiation.linear_system``, ``sim.radiation.fused_stage = False``; the simulator
+    forwards none of them.  Its one diagnostic both strategies answer, ``growth_rate``, is a
+    property here (the frozen linear system's largest eigenvalue real part, the name users
+    call, docs/time_domain.md)."""
 
     #: share of the sea's energy the exciting forces leave out (a regular wave: none)
     dropped_energy_fraction = 0.0
@@ -155,7 +136,6 @@ class StripSimulator:
     start_from_linear = False
 
     def __init__(self, radiation, *args, **kwargs):
-        _forward_strategy_names(type(self), radiation)
         self.radiation = rad = radiation.__new__(radiation)
         rad.__init__(self, *args, **kwargs)
 
@@ -169,6 +149,13 @@ class StripSimulator:
         """The encounter period [s] of the regular wave or of the spectral peak (the strategy's;
         a property, read every step by the validity check)."""
         return self.radiation.encounter_period
+
+    @property
+    def growth_rate(self):
+        """Largest eigenvalue real part [1/s] of the frozen linear system at the current speed
+        (> 0: free motions grow): the strategy's (the frequency model's in its
+        radiation_form, the memory model's with its memory states)."""
+        return self.radiation.growth_rate
 
     @property
     def k(self):

@@ -36,7 +36,7 @@ FORCE_TOLERANCE = 0.005
 def force_frequency(we, amp, Y, q, stiffness, inertia, forced):
     """omega_F [rad/s]: the highest encounter frequency among the forced components whose force
     matters (0 without any).  we, amp (n,): encounter frequencies, amplitudes; Y (4, 4n or 6n):
-    the rest-draught station quadratures of the exciting-force rows (SeaSimulator._Y_rest);
+    the rest-draught station quadratures of the exciting-force rows (MemoryRadiation._Y_rest);
     q (n,): U/omega_e of the diffraction speed terms (0 without them); stiffness, inertia (2,):
     C33, C55 and M + A33_inf, I55 + A55_inf; forced (n,) bool."""
     n = we.size

@@ -85,5 +85,5 @@ def test_excitation_form_bad_input_and_state(syn_db):
     a = Simulator(syn_db, forward_speed=1.0, excitation_form="wave_frequency")
     b = Simulator(syn_db, forward_speed=1.0)
     b.set_state(a.serialize_state())
-    assert b.excitation_form == "wave_frequency"
-    assert np.allclose(b.linear_system.F_D, a.linear_system.F_D, rtol=1e-14)
+    assert b.radiation.excitation_form == "wave_frequency"
+    assert np.allclose(b.radiation.linear_system.F_D, a.radiation.linear_system.F_D, rtol=1e-14)

@@ -128,9 +128,9 @@ def test_radiation_speed_terms_bad_input_and_state(syn_db):
                   excitation_form="relative_motion")
     b = Simulator(syn_db, forward_speed=1.0)
     b.set_state(a.serialize_state())
-    assert b.radiation_speed_terms == "gerritsma_beukelman"
-    assert np.allclose(b.linear_system.A, a.linear_system.A, rtol=1e-14)
-    assert np.allclose(b.linear_system.F_D, a.linear_system.F_D, rtol=1e-14)
+    assert b.radiation.radiation_speed_terms == "gerritsma_beukelman"
+    assert np.allclose(b.radiation.linear_system.A, a.radiation.linear_system.A, rtol=1e-14)
+    assert np.allclose(b.radiation.linear_system.F_D, a.radiation.linear_system.F_D, rtol=1e-14)
 
 
 @pytest.mark.parametrize("mode, amp, n_periods, tol", [("linear", 0.03, 6, 1e-4),

@@ -259,5 +259,5 @@ def test_stabilised_form_is_stable_where_the_paper_form_is_not(wigley_db):
     sim = Simulator(db, wave_amplitude=0.01, wave_frequency=2.0, forward_speed=U, mode="linear")
     H = steady_state(sim, 40) / 0.01
     for j in range(2):
-        ea, ep = complex_ratio_errors(H[j], sim.linear_system.response()[j])
+        ea, ep = complex_ratio_errors(H[j], sim.radiation.linear_system.response()[j])
         assert abs(ea) < 5e-3 and abs(ep) < 2.0

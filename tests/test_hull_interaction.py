@@ -113,7 +113,7 @@ def test_hull_interaction_bad_input_and_state(syn_db):
         a.step(0.01)
     b = Simulator(syn_db, forward_speed=1.0)
     b.set_state(a.serialize_state())
-    assert b.hull_interaction == "speed_dependent"
+    assert b.radiation.hull_interaction == "speed_dependent"
     a.step(0.05)
     b.step(0.05)
     assert np.array_equal(a.state, b.state)

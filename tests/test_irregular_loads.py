@@ -27,7 +27,7 @@ def test_linear_load_record_is_the_superposed_frequency_domain_response(wigley_d
     r = sw.time_series(sw.cases[0])
     r = r.where(r.time >= r.attrs["record_start"], drop=True)
     sea = SeaSimulator(wigley_db, sea_state="jonswap", significant_wave_height=hs,
-                       peak_period=tp, wave_seed=seed, wave_components=150).sea
+                       peak_period=tp, wave_seed=seed, wave_components=150).radiation.sea
     lo, hi = wave_frequency_range(wigley_db, 0.0)
     inside = (sea.frequency >= lo) & (sea.frequency <= hi)    # the others exert no force
     x0 = float(ds["load_x"])

@@ -119,7 +119,7 @@ def test_linear_sigma_matches_the_spectral_integral(wigley_db, tmp_path):
     r = sw.time_series(sw.cases[0])
     r = r.where(r.time >= r.attrs["record_start"], drop=True)
     sea = SeaSimulator(wigley_db, sea_state="jonswap", significant_wave_height=hs,
-                       peak_period=tp, wave_seed=seed, wave_components=150).sea
+                       peak_period=tp, wave_seed=seed, wave_components=150).radiation.sea
     th = np.outer(r.time.values, sea.frequency) + sea.phase      # Fn 0: we = w0
     np.testing.assert_allclose((sea.amplitude * np.cos(th)).sum(1),
                                r.wave_elevation_cg.values, atol=1e-12)
@@ -188,7 +188,7 @@ def test_cached_references_equal_fresh_ones_and_follow_the_case(tmp_path):
         sim = SeaSimulator(db, sea_state="jonswap", significant_wave_height=hs, peak_period=1.0,
                            wave_seed=seed, forward_speed=u, mode="linear",
                            memory_speed_terms=form)
-        return spectral_std(db, settings, case, sim.sea, sim)
+        return spectral_std(db, settings, case, sim.radiation.sea, sim)
 
     reference_cache.clear()
     first = refs(0.5, 0.02, 1)

@@ -41,7 +41,7 @@ def test_no_sample_is_left_out_and_the_memory_is_short(shipped_db):
     """Every sample of every wet section is in the fit (RadiationFit.used), and the slowest
     kernel forgets within 60 s (1/sigma_min; measured 10 s)."""
     sim = sim_at(shipped_db, 0.0)
-    f = sim.fit
+    f = sim.radiation.fit
     wet = np.abs(sim.hull._pad(np.asarray(shipped_db.radiation_damping, float))).max(-1) > 0
     assert f.used[wet].all()
     assert 1.0 / (-f.poles.real).min() <= 60.0

@@ -28,7 +28,7 @@ def fitted_database(db, sim, omega=None):
     """The database with a33, b33 replaced by the memory fit (optionally on a denser omega
     axis, the other coefficients linearly interpolated as the frequency domain does)."""
     w = db.omega if omega is None else np.asarray(omega, float)
-    a, b = sim.fit.coefficients(w)
+    a, b = sim.radiation.fit.coefficients(w)
     lv = 1 if sim.hull.prepended_zero else 0
     kw = dict(omega=w, added_mass=a[:, lv:], radiation_damping=b[:, lv:])
     if omega is not None:            # every other array with an omega axis: interpolated
@@ -50,13 +50,13 @@ def start_harmonic(sim, H):
     the section velocities xi3' - x xi5' + s U xi5 (test_memory_state_of_the_harmonic_...).  The memory fit's narrow kernels (sigma down to
     LOCAL_SIGMA_MIN) would otherwise take ~1/sigma = 330 s to forget the start from rest
     (docs/time_domain.md 13.3)."""
-    w = sim.we[0]
-    z = sim.sea.amplitude[0]
+    w = sim.radiation.we[0]
+    z = sim.radiation.sea.amplitude[0]
     H3, H5 = np.asarray(H, complex) * z
     sim.state = [H3.real, H5.real, (-1j * w * H3).real, (-1j * w * H5).real]
-    vh = np.array([-1j * w * H3 + sim._speed_form.input_speed * sim.forward_speed * H5,
+    vh = np.array([-1j * w * H3 + sim.radiation._speed_form.input_speed * sim.forward_speed * H5,
                    -1j * w * H5])
-    p = sim._poles
+    p = sim.radiation._poles
     X = vh[:, None] / (2 * (-1j * w - p)) + np.conj(vh)[:, None] / (2 * (1j * w - p))
     st = sim.get_state()
     st["memory_re"], st["memory_im"] = X.real.ravel().tolist(), X.imag.ravel().tolist()
@@ -68,7 +68,7 @@ def steady_response(sim, start, n_periods=12, n_fit=5, per_period=40):
     ``n_fit`` of ``n_periods`` periods, begun on the harmonic motion ``start``
     (:func:`start_harmonic`)."""
     start_harmonic(sim, start)
-    T = 2 * math.pi / sim.we[0]
+    T = 2 * math.pi / sim.radiation.we[0]
     dt = T / per_period
     rows = []
     for i in range(n_periods * per_period):
@@ -76,10 +76,10 @@ def steady_response(sim, start, n_periods=12, n_fit=5, per_period=40):
         if i >= (n_periods - n_fit) * per_period:
             rows.append((sim.time, *sim.state[:2]))
     r = np.array(rows)
-    th = sim.we[0] * r[:, 0]
+    th = sim.radiation.we[0] * r[:, 0]
     X = np.stack([np.cos(th), np.sin(th), np.ones_like(th)], 1)
     c = np.linalg.lstsq(X, r[:, 1:], rcond=None)[0]
-    return (c[0] + 1j * c[1]) / sim.sea.amplitude[0]
+    return (c[0] + 1j * c[1]) / sim.radiation.sea.amplitude[0]
 
 
 def welch_expectation(w, S, dt, nseg):
@@ -102,7 +102,7 @@ def welch_expectation(w, S, dt, nseg):
 # ------------------------------------------------------------------------------ the fit
 def test_fit_is_passive_and_kramers_kronig_consistent(wigley_db):
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear")
-    f = sim.fit
+    f = sim.radiation.fit
     assert np.all(f.weights >= 0) and np.all(f.poles.real < 0)     # b >= 0 at every omega
     w = np.linspace(0.01, 60, 3000)
     a, b = f.coefficients(w)
@@ -128,7 +128,7 @@ def test_kernel_of_the_database_gives_back_b33_and_a33(wigley_db):
     90th percentile < 5 % of its maximum away from the unresolved 2D gap-resonance samples
     (fit.used False) and their neighbours, up to ~70 % next to them."""
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear")
-    f = sim.fit
+    f = sim.radiation.fit
     w = wigley_db.omega
     t = np.linspace(0.0, 200.0, 40001)
     worst_b, errs_a = 0.0, []
@@ -202,10 +202,10 @@ def free_decay_energies(sim, steps=600, dt=0.02):
     """Calm-water free decay from heave 1 cm, pitch 5 mrad: the mechanical energy
     1/2 xi'(M + A_inf)xi' + 1/2 xi C xi at the start and after each step."""
     sim.state = [0.01, 0.005, 0.0, 0.0]
-    ainf = sim._rad_rest[0]
-    wb = sim._wb
+    ainf = sim.radiation._rad_rest[0]
+    wb = sim.radiation._wb
     Mt = np.array([[sim.mass + wb[0] @ ainf, -(wb[1] @ ainf)],
-                   [-(wb[1] @ ainf), sim.pitch_inertia + (wb[0] * sim.x ** 2) @ ainf]])
+                   [-(wb[1] @ ainf), sim.pitch_inertia + (wb[0] * sim.radiation.x ** 2) @ ainf]])
     C = sim.hull.restoring_matrix()
 
     def energy():
@@ -249,7 +249,7 @@ def test_static_pitch_divergence_at_fn_0_677_is_implied_by_the_database(wigley_d
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, forward_speed=U, mode="linear",
                        memory_speed_terms="stf")
     hull = sim.hull
-    j, t = sim._level_index(hull.d_rest)
+    j, t = sim.radiation._level_index(hull.d_rest)
     a, b = hull._pad(wigley_db.added_mass), hull._pad(wigley_db.radiation_damping)
     rows = np.arange(a.shape[0])
     b_rest = (1 - t)[:, None] * b[rows, j] + t[:, None] * b[rows, j + 1]
@@ -258,10 +258,10 @@ def test_static_pitch_divergence_at_fn_0_677_is_implied_by_the_database(wigley_d
     lower = np.array([zero_frequency_cap(w, np.zeros_like(w), bi, 0.0)
                       - bi[0] / (math.pi * w[0]) for bi in b_rest])
     C = hull.restoring_matrix()
-    A0 = sim._wb[0] @ lower
+    A0 = sim.radiation._wb[0] @ lower
     static = C - U ** 2 * np.array([[0.0, 0.0], [0.0, A0]])
     assert U ** 2 * A0 / C[1, 1] > 1.0 and np.linalg.det(static) < 0
-    ev = np.linalg.eigvals(sim.reduced_state_matrix()[0])     # = the full matrix's (tested)
+    ev = np.linalg.eigvals(sim.radiation.reduced_state_matrix()[0])  # = the full matrix's (tested)
     top = ev[np.argmax(ev.real)]
     assert top.real > 0.1 and abs(top.imag) < 1e-9
 
@@ -328,12 +328,13 @@ def test_state_save_restore_is_bit_identical(wigley_db):
     blob = sim.serialize_state()
     for _ in range(30):
         sim.step(0.05)
-    ref = (sim.state, sim.memory_state, sim.outputs())
+    ref = (sim.state, sim.radiation.memory_state, sim.outputs())
     other = SeaSimulator(wigley_db, sea_state="regular", mode="linear")
     other.set_state(blob)
     for _ in range(30):
         other.step(0.05)
-    assert np.array_equal(other.state, ref[0]) and np.array_equal(other.memory_state, ref[1])
+    assert (np.array_equal(other.state, ref[0])
+            and np.array_equal(other.radiation.memory_state, ref[1]))
     assert other.outputs() == ref[2]
 
 
@@ -343,8 +344,8 @@ def test_state_of_version_1_is_refused_with_a_message(wigley_db):
     memory has the wrong size is refused too."""
     sim = SeaSimulator(wigley_db, wave_amplitude=0.03, mode="linear")
     st = sim.get_state()
-    old = dict(st, version=1, memory_re=[0.0] * sim.memory_state.size,
-               memory_im=[0.0] * sim.memory_state.size)
+    old = dict(st, version=1, memory_re=[0.0] * sim.radiation.memory_state.size,
+               memory_im=[0.0] * sim.radiation.memory_state.size)
     with pytest.raises(ValueError, match="version 1 .*per station.*per distinct pole"):
         sim.set_state(old)
     with pytest.raises(ValueError, match="memory dimensions"):
@@ -364,17 +365,17 @@ def test_memory_state_of_the_harmonic_pole_states_is_the_per_station_solution(wi
     start_harmonic(sim, H)
 
     def per_station(t):
-        w, z = sim.we[0], sim.sea.amplitude[0]
+        w, z = sim.radiation.we[0], sim.radiation.sea.amplitude[0]
         H3, H5 = np.asarray(H, complex) * z
-        Vh = (-1j * w * (H3 - sim.x * H5) + U * H5) * np.exp(-1j * w * t)
-        p = sim.fit.state_poles
+        Vh = (-1j * w * (H3 - sim.radiation.x * H5) + U * H5) * np.exp(-1j * w * t)
+        p = sim.radiation.fit.state_poles
         return Vh[:, None] / (2 * (-1j * w - p)) + np.conj(Vh)[:, None] / (2 * (1j * w - p))
-    X = sim.memory_state
-    assert X.shape == sim.fit.state_poles.shape
+    X = sim.radiation.memory_state
+    assert X.shape == sim.radiation.fit.state_poles.shape
     ref = per_station(0.0)
     assert np.abs(X - ref).max() <= 1e-12 * np.abs(ref).max()
-    Y = sim.memory_pole_state
-    assert Y.shape == (2, np.unique(sim.fit.state_poles).size)
+    Y = sim.radiation.memory_pole_state
+    assert Y.shape == (2, np.unique(sim.radiation.fit.state_poles).size)
     assert Y.size < X.size / 8                 # 2 n_u against n_x (P + 1) states
 
 
@@ -397,7 +398,7 @@ def test_quasi_nonlinear_small_hs_equals_linear_and_calm_sea_stays_at_rest(wigle
     kw["significant_wave_height"] = 0.0
     calm = SeaSimulator(wigley_db, mode="quasi_nonlinear", **kw)
     _stats(calm, 100)
-    assert np.all(calm.state == 0.0) and np.all(calm.memory_state == 0.0)
+    assert np.all(calm.state == 0.0) and np.all(calm.radiation.memory_state == 0.0)
 
 
 def test_large_hs_crest_trough_asymmetry(wigley_db):
@@ -438,7 +439,7 @@ def test_infinite_frequency_added_mass_against_exact_and_the_2d_solver(wigley_db
     T = wigley_db.design_draught
     hw = solve_section(yw, zw, T, 0.9, np.array([math.sqrt(1000 * G / T)]), [],
                        rho=wigley_db.rho, g=G).added_mass[0]
-    assert sim.fit.a_inf[10, jT] == pytest.approx(hw, rel=0.03)
+    assert sim.radiation.fit.a_inf[10, jT] == pytest.approx(hw, rel=0.03)
 
 
 @pytest.mark.parametrize("form", ["complete", "paper"])
@@ -450,9 +451,9 @@ def test_summed_exciting_force_equals_eqs_14_20_of_the_regular_model(wigley_db, 
         sim = SeaSimulator(wigley_db, wave_amplitude=1.0, wave_frequency=4.5, forward_speed=U,
                            mode="linear", ramp_periods=0, froude_krylov_form=form)
         L = HullModel(wigley_db, froude_krylov_form=form).linear_system(4.5, U)
-        q = U / sim.we[0]
-        c = exciting_forces(sim._Y_rest, np.array([1.0, 0.0]), np.array([0.0, q]))
-        s = exciting_forces(sim._Y_rest, np.array([0.0, 1.0]), np.array([-q, 0.0]))
+        q = U / sim.radiation.we[0]
+        c = exciting_forces(sim.radiation._Y_rest, np.array([1.0, 0.0]), np.array([0.0, q]))
+        s = exciting_forces(sim.radiation._Y_rest, np.array([0.0, 1.0]), np.array([-q, 0.0]))
         F = np.array(c) + 1j * np.array(s)                  # Re F cos + Im F sin
         ref = np.array([L.F_FK[0], L.F_D[0], L.F_FK[1], L.F_D[1]])
         np.testing.assert_allclose(F, ref, rtol=1e-10, atol=1e-9 * np.abs(ref).max())

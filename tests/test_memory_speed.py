@@ -33,7 +33,7 @@ def test_every_form_is_the_zero_speed_model_at_u_0(wigley_db):
                            ramp_periods=1, memory_speed_terms=form)
         for _ in range(20):
             sim.step(0.05)
-        runs.append((sim.state, sim.memory_state))
+        runs.append((sim.state, sim.radiation.memory_state))
     for st, X in runs[1:]:
         assert np.array_equal(st, runs[0][0]) and np.array_equal(X, runs[0][1])
 
@@ -54,7 +54,7 @@ def test_impedance_of_the_forms_against_eqs_6_13(wigley_db, fn, omega):
     w -> inf (Fonseca & Guedes Soares 1998)."""
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear")
     rng = np.random.default_rng(3)
-    x, wb = sim.x, sim._wb
+    x, wb = sim.radiation.x, sim.radiation._wb
     a = 50 + 30 * rng.random(x.size)
     b = 40 * rng.random(x.size)
     ainf = 0.8 * a
@@ -111,9 +111,9 @@ def test_state_matrix_eigenvalue_is_the_growth_of_the_simulated_free_motion(wigl
     U = fn_speed(wigley_db, 0.677)
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, forward_speed=U, mode="linear",
                        memory_speed_terms="stf", validity="ignore")
-    A, T = sim.reduced_state_matrix()
-    F = sim.state_matrix()
-    assert A.shape == F.shape == (4 + 4 * sim._poles.size,) * 2
+    A, T = sim.radiation.reduced_state_matrix()
+    F = sim.radiation.state_matrix()
+    assert A.shape == F.shape == (4 + 4 * sim.radiation._poles.size,) * 2
     ev = np.linalg.eigvals(F)
     top = ev[int(np.argmax(ev.real))]
     assert top.real > 0.1 and abs(top.imag) < 1e-9
@@ -126,11 +126,11 @@ def test_state_matrix_eigenvalue_is_the_growth_of_the_simulated_free_motion(wigl
     slope = math.log(pitch[400] / pitch[300]) / 2.0
     assert slope == pytest.approx(top.real, rel=5e-3)
     cols = list(np.random.default_rng(1).choice(np.arange(4, F.shape[0]), 12, replace=False))
-    F2 = sim.state_matrix(columns=cols)
+    F2 = sim.radiation.state_matrix(columns=cols)
     np.testing.assert_allclose(F2[:, cols], F[:, cols], rtol=0, atol=1e-12 * np.abs(F).max())
-    Y = sim.memory_pole_state
+    Y = sim.radiation.memory_pole_state
     z = np.concatenate((sim.state, Y.real.ravel(), Y.imag.ravel()))
-    X = sim.memory_state
+    X = sim.radiation.memory_state
     full = T @ z
     nx = X.size
     np.testing.assert_allclose(full[4:4 + nx] + 1j * full[4 + nx:], X.ravel(), rtol=1e-14,
@@ -196,9 +196,9 @@ def test_jonswap_at_fn_0_677_is_finite_and_stationary(shipped_db, mode, hs):
     a, b = np.array_split(keep, 2)
     np.testing.assert_allclose(a.std(axis=0), b.std(axis=0), rtol=0.10)
     if mode == "linear":
-        forced = sim._forced        # the components that exert a force (the whole sea's tails
-        H = memory_raos(sim, sim.sea.frequency[forced])  # outside the database exert none)
-        a2 = sim.sea.amplitude[forced] ** 2 / 2
+        forced = sim.radiation._forced  # the components that exert a force (the whole sea's tails
+        H = memory_raos(sim, sim.radiation.sea.frequency[forced])  # outside the database: none)
+        a2 = sim.radiation.sea.amplitude[forced] ** 2 / 2
         ref = [np.sum(np.abs(h) ** 2 * a2) for h in H]
         np.testing.assert_allclose(keep.var(axis=0), ref, rtol=0.10)
 
@@ -249,16 +249,16 @@ def test_quasi_nonlinear_linearises_to_the_linear_state_matrix(shipped_db, fn):
     kw = dict(wave_amplitude=0.0, forward_speed=U, ramp_periods=0)
     lin = SeaSimulator(shipped_db, mode="linear", **kw)
     qnl = SeaSimulator(shipped_db, mode="quasi_nonlinear", **kw)
-    nX = lin.memory_pole_state.size
+    nX = lin.radiation.memory_pole_state.size
     cols = [0, 1, 2, 3] + list(np.random.default_rng(2).choice(np.arange(4, 4 + 2 * nX), 6,
                                                                replace=False))
-    F = lin.state_matrix(columns=cols)
-    shape = lin.memory_pole_state.shape
+    F = lin.radiation.state_matrix(columns=cols)
+    shape = lin.radiation.memory_pole_state.shape
 
     def f(z):
         X = (z[4:4 + nX] + 1j * z[4 + nX:]).reshape(shape)
-        qnl._invalidate_caches()
-        a3, a5, Xd = qnl._rhs_fast(0.0, z[0], z[1], z[2], z[3], X)
+        qnl.radiation._invalidate_caches()
+        a3, a5, Xd = qnl.radiation._rhs_fast(0.0, z[0], z[1], z[2], z[3], X)
         return np.concatenate(([z[2], z[3], a3, a5], Xd.real.ravel(), Xd.imag.ravel()))
     n = 4 + 2 * nX
     for c in cols:
@@ -276,12 +276,12 @@ def test_zero_frequency_added_mass_from_the_readout_equals_the_fit_weights(shipp
     (RadiationFit.zero_frequency_added_mass, from the kernel weights) to 1e-12."""
     from fmu_src.memory_speed import zero_frequency_readout
     sim = SeaSimulator(shipped_db, wave_amplitude=0.0, mode="linear")
-    ainf, _, m = sim._rad_rest
-    j, t = sim._level_index(sim.hull.d_rest)
-    z = sim.fit.zero_frequency_added_mass
+    ainf, _, m = sim.radiation._rad_rest
+    j, t = sim.radiation._level_index(sim.hull.d_rest)
+    z = sim.radiation.fit.zero_frequency_added_mass
     rows = np.arange(z.shape[0])
     ref = (1 - t) * z[rows, j] + t * z[rows, j + 1]
-    got = zero_frequency_readout(ainf, m, sim._poles)
+    got = zero_frequency_readout(ainf, m, sim.radiation._poles)
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
     assert (got > ainf).any()                   # the 2D low-frequency added mass: a(0) > a_inf
 
@@ -304,16 +304,17 @@ def test_static_pitch_stiffness_is_the_zero_frequency_limit_and_predicts_the_div
         for form in MEMORY_SPEED_TERMS:
             sim = SeaSimulator(db, wave_amplitude=0.0, forward_speed=fn_speed(db, fn),
                                mode="linear", memory_speed_terms=form)
-            k, what = sim.static_pitch_stiffness()
+            k, what = sim.radiation.static_pitch_stiffness()
             assert what == ("a(0)" if form == "stf" else "a_inf")
             C55 = sim.hull.restoring_matrix()[1, 1]
             om = 1e-3
-            j, t = sim._level_index(sim.hull.d_rest)
-            a_l, b_l = sim.fit.coefficients(np.array([om]))
-            rows = np.arange(sim.x.size)
+            j, t = sim.radiation._level_index(sim.hull.d_rest)
+            a_l, b_l = sim.radiation.fit.coefficients(np.array([om]))
+            rows = np.arange(sim.radiation.x.size)
             a = (1 - t) * a_l[rows, j, 0] + t * a_l[rows, j + 1, 0]
             b = (1 - t) * b_l[rows, j, 0] + t * b_l[rows, j + 1, 0]
-            Z = radiation_impedance(form, sim._wb, sim.x, a, b, sim._rad_rest[0],
+            rad = sim.radiation
+            Z = radiation_impedance(form, rad._wb, rad.x, a, b, rad._rad_rest[0],
                                     sim.forward_speed, om)
             assert abs(k - (C55 - Z[1, 1].real)) < 1e-4 * C55, (fn, form, k)
             grows = sim.growth_rate > 1e-9

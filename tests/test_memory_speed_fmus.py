@@ -49,7 +49,7 @@ def superposition(db, hs, U, t):
     sim = SeaSimulator(db, sea_state="jonswap", significant_wave_height=hs, peak_period=TP,
                        forward_speed=U, mode="linear", memory_speed_terms="convected",
                        max_step_fraction=0.15)
-    sea, forced = sim.sea, sim._forced
+    sea, forced = sim.radiation.sea, sim.radiation._forced
     we = sea.frequency + sea.frequency ** 2 / db.g * U
     th = np.outer(t, we) + sea.phase
     wave = (sea.amplitude * np.cos(th)).sum(axis=1)

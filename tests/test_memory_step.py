@@ -69,9 +69,9 @@ def test_exponential_rk4_beyond_the_rk4_bound(p):
 
 def run(db, frac, sub, duration, exponential=True, **kw):
     sim = SeaSimulator(db, **kw, max_step_fraction=frac)
-    sim.exponential_memory = exponential
-    h = sim._hmax
-    sim._hmax = h / sub * (1 + 1e-12)
+    sim.radiation.exponential_memory = exponential
+    h = sim.radiation._hmax
+    sim.radiation._hmax = h / sub * (1 + 1e-12)
     out = []
     for _ in range(int(round(duration / h))):
         sim.step(h)
@@ -106,17 +106,17 @@ def test_rule_step_on_the_shipped_database(shipped_db):
     for speed in (0.0, U):
         sim = SeaSimulator(db, **SEA, mode="linear", forward_speed=speed,
                            max_step_fraction=0.15)
-        assert sim._hmax >= 0.0593
-        assert float(np.abs(sim._poles).max()) * sim._hmax > 2.62
+        assert sim.radiation._hmax >= 0.0593
+        assert float(np.abs(sim.radiation._poles).max()) * sim.radiation._hmax > 2.62
     kw = dict(SEA, mode="linear", forward_speed=U)
     with pytest.raises(SimulationError):
         run(db, 0.15, 1, 60.0, exponential=False, **kw)
     a, _ = run(db, 0.15, 1, 10.0, **kw)
     assert np.all(np.isfinite(a))
     sim = [SeaSimulator(db, **kw, max_step_fraction=0.15) for _ in range(2)]
-    sim[1].exponential_memory = False
+    sim[1].radiation.exponential_memory = False
     for s in sim:
-        s._hmax = 0.02
+        s.radiation._hmax = 0.02
         for _ in range(100):
             s.step(0.04)
     d = np.abs(np.subtract(sim[0]._y[:2], sim[1]._y[:2]))
@@ -140,7 +140,7 @@ def test_fit_without_integrator_state_is_refused(wigley_db):
         def state_poles(self):
             return self._f.state_poles - 1.0
 
-    sim.fit = Shifted(sim.fit)
+    sim.radiation.fit = Shifted(sim.radiation.fit)
     with pytest.raises(ValueError, match="no integrator state"):
-        sim._radiation_tables()
+        sim.radiation._radiation_tables()
     assert "pole 0" in MEMORY_INTEGRATOR_MISSING

@@ -74,7 +74,7 @@ def test_start_from_linear_is_already_steady(wigley_db):
     U = speed(db, 0.226)
     sim = Simulator(db, wave_amplitude=0.02, wave_frequency=4.6, forward_speed=U,
                     mode="linear", start_from_linear=True)
-    H_fd = sim.linear_system.response()
+    H_fd = sim.radiation.linear_system.response()
     H_td = steady_state(sim, 3, n_fit=2) / 0.02
     for j in range(2):
         ea, ep = complex_ratio_errors(H_td[j], H_fd[j])
@@ -97,7 +97,7 @@ def test_quasi_nonlinear_tends_to_linear(wigley_db, fn, w0):
     for amp in (0.001, 0.0003):
         sim = Simulator(db, wave_amplitude=amp, wave_frequency=w0, forward_speed=U,
                         mode="quasi_nonlinear", start_from_linear=True)
-        H_fd = sim.linear_system.response()
+        H_fd = sim.radiation.linear_system.response()
         H_td = steady_state(sim, 30) / amp
         out.append([complex_ratio_errors(H_td[j], H_fd[j]) for j in range(2)])
     REPORT[f"qnl_Fn{fn}_w{w0}"] = out
@@ -148,14 +148,14 @@ def test_static_equilibrium_balances_weight(wigley_db, syn_db):
 
 def _energy(sim):
     y3, y5, v3, v5 = sim.state
-    A = sim.coefficients()["A"]
+    A = sim.radiation.coefficients()["A"]
     Ms = np.diag([sim.mass, sim.pitch_inertia]) + 0.5 * (A + A.T)
     v = np.array([v3, v5])
     if sim.mode == "linear":
         x = np.array([y3, y5])
-        V = 0.5 * x @ sim.linear_system.C @ x
+        V = 0.5 * x @ sim.radiation.linear_system.C @ x
     else:
-        V = sim.hull.hydrostatic_potential(sim._prep, y3, y5)
+        V = sim.hull.hydrostatic_potential(sim.radiation._prep, y3, y5)
     return 0.5 * v @ Ms @ v + V
 
 
@@ -179,7 +179,7 @@ def test_free_decay_energy_decreases(wigley_db, mode, w0, heave0, pitch0):
 
 def test_hydrostatic_force_is_gradient_of_potential(wigley_db):
     sim = Simulator(wigley_db, wave_amplitude=0.0, wave_frequency=5.0, mode="quasi_nonlinear")
-    hull, prep = sim.hull, sim._prep
+    hull, prep = sim.hull, sim.radiation._prep
     for h, p in ((0.02, 0.01), (-0.05, 0.02), (0.01, -0.03)):
         e = 1e-6
         g3 = -(hull.hydrostatic_potential(prep, h + e, p)
@@ -194,7 +194,7 @@ def test_hydrostatic_force_is_gradient_of_potential(wigley_db):
 
 def test_quasi_nonlinear_hydrostatics_linearise_to_C(wigley_db):
     sim = Simulator(wigley_db, wave_amplitude=0.0, wave_frequency=5.0, mode="quasi_nonlinear")
-    C = sim.linear_system.C
+    C = sim.radiation.linear_system.C
     e = 1e-5
     J = np.zeros((2, 2))
     for j in range(2):
@@ -384,7 +384,7 @@ def test_outputs_complete_and_consistent(wigley_db, viscous):
 def test_external_force_static_response(syn_db):
     """A constant external heave force in calm water settles at F/C33 (linear mode)."""
     sim = Simulator(syn_db, wave_amplitude=0.0, wave_frequency=4.0, mode="linear")
-    C = sim.linear_system.C
+    C = sim.radiation.linear_system.C
     sim.set_external_force(50.0, 3.0)
     sim.step(60.0)
     assert sim.state[:2] == pytest.approx(np.linalg.solve(C, [50.0, 3.0]), rel=1e-4)
@@ -467,7 +467,7 @@ def test_monohull_database(tmp_path):
     db = load_database(write_synthetic_database(tmp_path / "mono.nc", separation=0.0))
     assert db.n_hulls == 1
     sim = Simulator(db, wave_amplitude=0.01, wave_frequency=4.0, forward_speed=1.0)
-    H_fd = sim.linear_system.response()
+    H_fd = sim.radiation.linear_system.response()
     sim = Simulator(db, wave_amplitude=0.01, wave_frequency=4.0, forward_speed=1.0,
                     mode="linear")
     H_td = steady_state(sim, 80) / 0.01

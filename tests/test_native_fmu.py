@@ -960,7 +960,8 @@ def validity_run(fmus, which, params, n, dt=0.01):
 VALIDITY_CASES = {   # (parameters, what the first warning says)
     "steep": ({"wave_amplitude": 0.11, "wave_frequency": 6.5}, "steeper than breaking"),
     "deck": ({"wave_amplitude": 0.10, "wave_frequency": 4.5}, "the waterline reaches the deck"),
-    # radiation_model = 'memory' (SeaSimulator.validity_wave; native/sea_excitation.c cat_sea_validity_wave)
+    # radiation_model = 'memory' (MemoryRadiation.validity_wave; native/sea_excitation.c
+    # cat_sea_validity_wave)
     "memory_steep": ({"radiation_model": "memory", "wave_amplitude": 0.11,
                       "wave_frequency": 6.5}, "steeper than breaking"),
     "memory_deck": ({"radiation_model": "memory", "wave_amplitude": 0.10, "wave_frequency": 4.5},

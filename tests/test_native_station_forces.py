@@ -118,7 +118,7 @@ def test_c_station_forces_equal_the_python_ones(setup, case):
     c = run_c(exe, res, case)
     sim = run_python(db, case)
     sf = sim.station_forces()
-    d = sim._detail()
+    d = sim.radiation._detail()
     scale = db.mass * db.g / db.length            # a line load of the weight's size [N/m]
     acc = np.array([d["heave_acceleration"], d["pitch_acceleration"]])
     assert np.allclose(c["acc"], acc, rtol=0, atol=1e-11 * (1.0 + np.abs(acc).max()))

@@ -214,7 +214,7 @@ def test_memory_model_at_high_speed_names_the_speed(db):
     assert "exceeds 45 deg; likely cause: forward speed beyond the stable range of the memory " \
            f"radiation model (forward_speed = {U:.4g} m/s, Froude number 0.677, " \
            "memory_speed_terms = 'stf'; 'convected' has no static pitch divergence" in text
-    assert abs(sim.state[1]) <= PITCH_MAX and np.all(np.isfinite(sim.memory_state))
+    assert abs(sim.state[1]) <= PITCH_MAX and np.all(np.isfinite(sim.radiation.memory_state))
     rest = SeaSimulator(db, wave_amplitude=0.03, wave_frequency=5.0, validity="ignore")
     for _ in range(int(sim.time / 0.05) + 40):
         rest.step(0.05)

@@ -61,7 +61,7 @@ def test_validity_error_rolls_the_step_back_and_ignore_is_silent(wigley_db):
             ref.step(0.01)
     assert 0.0 < sim.time < 3.0
     assert sim.time == ref.time and list(sim.state) == list(ref.state)     # not committed
-    assert np.array_equal(sim.memory_state, ref.memory_state)
+    assert np.array_equal(sim.radiation.memory_state, ref.radiation.memory_state)
     with pytest.raises(ValueError, match="validity = 'sometimes' is not one of"):
         SeaSimulator(wigley_db, validity="sometimes")
 
@@ -119,8 +119,8 @@ def test_drag_of_one_component_equals_the_regular_model(wigley_db):
     rng = np.random.default_rng(3)
     for t in (0.0, 0.37, 1.91):
         y = rng.normal(size=4) * np.array([0.01, 0.02, 0.1, 0.2])
-        d_mem = mem._rhs(t, *y, mem.memory_pole_state, detail=True)
-        d_reg = reg._rhs(t, reg.omega_e * t, *y, detail=True)
+        d_mem = mem.radiation._rhs(t, *y, mem.radiation.memory_pole_state, detail=True)
+        d_reg = reg.radiation._rhs(t, reg.radiation.omega_e * t, *y, detail=True)
         for name in ("heave_force_viscous", "pitch_moment_viscous"):
             assert d_mem[name] == pytest.approx(d_reg[name], rel=1e-12, abs=1e-12), name
         assert d_mem["heave_force_viscous"] != 0.0
@@ -218,7 +218,7 @@ def test_isolated_fit_gives_back_the_isolated_coefficients(wigley_db):
     percentile 9.8 / 9.0 % — the worst samples are the lowest frequency (w 0.99), where the fit's
     Kramers-Kronig cap on a(0) (docs/time_domain.md 13.3) holds the low-frequency growth back."""
     sim = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear", hull_interaction="none")
-    f = sim.fit
+    f = sim.radiation.fit
     a_fit, b_fit = f.coefficients()
     lv = 1 if sim.hull.prepended_zero else 0
     a, b = wigley_db.added_mass_isolated, wigley_db.radiation_damping_isolated
@@ -230,7 +230,7 @@ def test_isolated_fit_gives_back_the_isolated_coefficients(wigley_db):
         print(f"\nmax error / max: {err.max():.3g}, median {np.median(err[used]):.3g}")
         assert np.median(err[used]) < 0.01 and np.percentile(err[used], 99) < 0.10
     twin = SeaSimulator(wigley_db, wave_amplitude=0.0, mode="linear")
-    assert not np.allclose(twin.fit.a_inf, f.a_inf)
+    assert not np.allclose(twin.radiation.fit.a_inf, f.a_inf)
 
 
 def test_speed_dependent_equals_full_at_zero_speed_and_refits_with_speed(wigley_db):
@@ -243,16 +243,16 @@ def test_speed_dependent_equals_full_at_zero_speed_and_refits_with_speed(wigley_
         sd.step(0.05)
     assert np.allclose(sd.state, full.state, rtol=1e-9, atol=1e-12 * np.abs(full.state).max())
     # a speed change refits the blended coefficients; the memory states carry over
-    X = sd.memory_state
+    X = sd.radiation.memory_state
     U = speed(wigley_db, 0.5)
     t0 = time.perf_counter()
     sd.set_forward_speed(U)
     cost = time.perf_counter() - t0
-    assert np.array_equal(sd.memory_state, X)
+    assert np.array_equal(sd.radiation.memory_state, X)
     a, b, _ = radiation_coefficients(wigley_db, sd.hull, "speed_dependent", U)
     lv = 1 if sd.hull.prepended_zero else 0
-    _, b_fit = sd.fit.coefficients()
-    used = sd.fit.used[:, lv:]
+    _, b_fit = sd.radiation.fit.coefficients()
+    used = sd.radiation.fit.used[:, lv:]
     err = np.abs(b_fit[:, lv:] - b) / (np.abs(b).max(axis=2, keepdims=True) + 1e-300)
     assert np.median(err[used]) < 0.01
     assert not np.allclose(b, wigley_db.radiation_damping)          # blended at this speed
@@ -276,9 +276,9 @@ def test_one_component_equals_the_regular_exciting_force(wigley_db, form, intera
                            hull_interaction=interaction)
         L = HullModel(wigley_db, excitation_form=form,
                       hull_interaction=interaction).linear_system(4.5, U)
-        q = sim._uq[1]                       # U / omega_e (0 for the forms without speed terms)
-        c = exciting_forces(sim._Y_rest, np.array([1.0, 0.0]), np.array([0.0, q]))
-        s = exciting_forces(sim._Y_rest, np.array([0.0, 1.0]), np.array([-q, 0.0]))
+        q = sim.radiation._uq[1]             # U / omega_e (0 for the forms without speed terms)
+        c = exciting_forces(sim.radiation._Y_rest, np.array([1.0, 0.0]), np.array([0.0, q]))
+        s = exciting_forces(sim.radiation._Y_rest, np.array([0.0, 1.0]), np.array([-q, 0.0]))
         F = np.array(c) + 1j * np.array(s)
         ref = np.array([L.F_FK[0], L.F_D[0], L.F_FK[1], L.F_D[1]])
         np.testing.assert_allclose(F, ref, rtol=1e-10, atol=1e-9 * np.abs(ref).max())
@@ -297,7 +297,7 @@ def test_gerritsma_beukelman_is_refused_with_the_reason(wigley_db):
     {"hull_interaction": "speed_dependent", "excitation_form": "relative_motion"}])
 @pytest.mark.parametrize("mode", ["quasi_nonlinear", "linear"])
 def test_fused_stage_equals_the_reference_stage(wigley_db, options, mode):
-    """The fast stage (SeaSimulator._rhs_fast; quasi-non-linear: weights, speed terms and the
+    """The fast stage (MemoryRadiation._rhs_fast; quasi-non-linear: weights, speed terms and the
     draught interpolation folded into the tables, rows kept per station, time terms kept per
     time; linear: the same rows at rest summed over the stations once per speed) = the
     reference stage (_rhs, the equations as written) to round-off: at random states (1e-12 of
@@ -308,11 +308,11 @@ def test_fused_stage_equals_the_reference_stage(wigley_db, options, mode):
               wave_components=80, forward_speed=U, ramp_periods=1, validity="ignore",
               max_step_fraction=0.15, mode=mode, **options)
     fast, ref = SeaSimulator(wigley_db, **kw), SeaSimulator(wigley_db, **kw)
-    ref.fused_stage = False
+    ref.radiation.fused_stage = False
     if mode == "linear" and options.get("viscous_damping") == "on":
-        assert fast._fast_stage() is None
+        assert fast.radiation._fast_stage() is None
         return
-    assert fast._fast_stage() is not None and ref._fast_stage() is None
+    assert fast.radiation._fast_stage() is not None and ref.radiation._fast_stage() is None
     rec = []
     for _ in range(80):
         fast.step(0.05)
@@ -320,16 +320,16 @@ def test_fused_stage_equals_the_reference_stage(wigley_db, options, mode):
         rec.append((fast.state, ref.state))
     a, b = np.array([r[0] for r in rec]), np.array([r[1] for r in rec])
     assert np.abs(a - b).max(axis=0) == pytest.approx(0.0, abs=1e-9 * np.abs(b).max())
-    assert np.abs(fast.memory_state - ref.memory_state).max() <= 1e-9 * np.abs(
-        ref.memory_state).max()
+    assert np.abs(fast.radiation.memory_state - ref.radiation.memory_state).max() <= 1e-9 * np.abs(
+        ref.radiation.memory_state).max()
     rng = np.random.default_rng(7)
     for _ in range(6):
         y = np.array(fast.state) + rng.normal(size=4) * np.array([0.005, 0.01, 0.05, 0.1])
-        Y = fast.memory_pole_state
+        Y = fast.radiation.memory_pole_state
         X = Y * (1 + 0.1 * rng.normal(size=Y.shape))
         t = fast.time + rng.uniform(0.0, 1.0)
-        r = ref._rhs(t, *y, X)
-        f = fast._rhs_fast(t, *y, X)
+        r = ref.radiation._rhs(t, *y, X)
+        f = fast.radiation._rhs_fast(t, *y, X)
         assert f[0] == pytest.approx(r[0], rel=1e-12, abs=1e-12 * abs(r[0]) + 1e-13)
         assert f[1] == pytest.approx(r[1], rel=1e-12, abs=1e-12 * abs(r[1]) + 1e-13)
         assert np.abs(f[2] - r[2]).max() <= 1e-12 * np.abs(r[2]).max()

@@ -71,21 +71,20 @@ def test_memory_model_refuses_a_statically_unstable_speed_through_the_interface(
     assert freq.static_stiffness_problem() is None
 
 
-def test_each_strategy_lists_every_instance_attribute_the_simulator_forwards():
-    """StripSimulator forwards a strategy's attributes (``sim.fit`` is ``sim.radiation.fit``)
-    from the strategy's INSTANCE_NAMES: every ``self.<name>`` the strategy's source uses that is
-    not a class name and not the simulator's (``self.sim.<name>``) must be listed, or a write
-    through the simulator would land on the simulator instead of the strategy."""
-    import inspect
-    import re
-
-    from fmu_src.radiation_frequency import FrequencyRadiation
-    from fmu_src.radiation_memory import MemoryRadiation
-    for strategy in (FrequencyRadiation, MemoryRadiation):
-        src = "".join(inspect.getsource(c) for c in strategy.__mro__[:-1])
-        shared = set(re.findall(r"\bself\.sim\.([A-Za-z_]\w*)", src))
-        used = {n for n in re.findall(r"\bself\.([A-Za-z_]\w*)", src)
-                if not n.startswith("__")} - shared - set(dir(strategy)) - {"sim"}
-        assert used == set(strategy.INSTANCE_NAMES), (
-            strategy.__name__, sorted(used - set(strategy.INSTANCE_NAMES)),
-            sorted(set(strategy.INSTANCE_NAMES) - used))
+def test_the_strategy_attributes_are_the_strategy_s_not_the_simulator_s(shipped_db):
+    """The simulator forwards none of its radiation strategy's attributes (issue 19: no second
+    way in): the fit, the sea, the poles, the stage switches are ``sim.radiation.<name>``;
+    writing ``sim.radiation.fused_stage`` changes the strategy's stage, and the one shared
+    diagnostic ``growth_rate`` is the strategy's own number."""
+    mem = make_simulator(shipped_db, radiation_model="memory", wave_frequency=4.0,
+                         mode="linear")
+    freq = make_simulator(shipped_db, radiation_model="frequency", wave_frequency=4.0,
+                          mode="linear")
+    for sim, names in ((mem, ("fit", "sea", "_poles", "fused_stage", "_hmax", "we")),
+                       (freq, ("_prep", "_lin", "linear_system", "radiation_form", "omega_e"))):
+        for name in names:
+            assert hasattr(sim.radiation, name), name
+            assert not hasattr(sim, name), f"{type(sim).__name__}.{name} is forwarded"
+        assert sim.growth_rate == sim.radiation.growth_rate
+    mem.radiation.fused_stage = False
+    assert "fused_stage" not in vars(mem) and mem.radiation._fast_stage() is None

@@ -41,7 +41,7 @@ JONSWAP = dict(sea_state="jonswap", significant_wave_height=0.06, peak_period=1.
 def _loads_along(sim, cuts):
     """Total Q, M at ``cuts`` (any x, also outside the hull) from the simulator's state, with
     the same densities as its outputs."""
-    d = sim._detail()
+    d = sim.radiation._detail()
     hull, m = sim.hull, sim.db.mass_per_length
     f, G, mu = sim.station_forces(d).load_densities()
     op = LoadOperator(hull.x, cuts, m)
@@ -87,7 +87,7 @@ def test_closure_at_the_ends(shipped_db, case):
         assert (out["still_water_bending_moment"] + out["wave_induced_bending_moment"]
                 == out["vertical_bending_moment"])
     # without the inertia the balance fails: the check can fail
-    d = sim._detail()
+    d = sim.radiation._detail()
     f, G, mu = sim.station_forces(d).load_densities()
     op = LoadOperator(x, [x[0] - 0.3], shipped_db.mass_per_length)
     _, M0 = op.evaluate(f + still_water_density(sim.hull, shipped_db.mass_per_length), G, mu,
@@ -107,7 +107,7 @@ def test_moment_at_the_cg_is_the_pitch_moment_of_the_forward_part(shipped_db):
     for _ in range(37):
         sim.step(0.03)
     out = sim.outputs()
-    d = sim._detail()
+    d = sim.radiation._detail()
     sf = sim.station_forces(d)
     x, m, g = shipped_db.x, shipped_db.mass_per_length, shipped_db.g
     i0 = int(np.flatnonzero(x == 0.0)[0])
@@ -158,8 +158,8 @@ def test_linear_wave_induced_moment_equals_the_frequency_domain_rao(shipped_db, 
             Qw.append(o["wave_induced_shear_force"])
         t = np.array(t)
         ref = linear_load_raos(shipped_db, [w0], 0.3, forward_speed=U)
-        M_td = _first_harmonic(t, np.array(Mw), sim.omega_e) / zeta0
-        Q_td = _first_harmonic(t, np.array(Qw), sim.omega_e) / zeta0
+        M_td = _first_harmonic(t, np.array(Mw), sim.radiation.omega_e) / zeta0
+        Q_td = _first_harmonic(t, np.array(Qw), sim.radiation.omega_e) / zeta0
         M_fd, Q_fd = ref.moment[0, 0], ref.shear[0, 0]
         assert abs(M_td - M_fd) <= 5e-3 * abs(M_fd), (fn, w0, M_td, M_fd)
         assert abs(Q_td - Q_fd) <= 5e-3 * abs(Q_fd), (fn, w0, Q_td, Q_fd)

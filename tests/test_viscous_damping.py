@@ -86,7 +86,7 @@ def test_time_domain_quadratic_drag_matches_lorentz_frequency_domain(wigley_db, 
     # the same linear hydrodynamics with the exact quadratic drag
     sim = Simulator(db, wave_amplitude=amp, wave_frequency=w0, forward_speed=U, mode="linear",
                     start_from_linear=True, viscous_damping="on")
-    sim._visc.linear = None                     # quadratic drag (as in quasi_nonlinear mode)
+    sim.radiation._visc.linear = None           # quadratic drag (as in quasi_nonlinear mode)
     H = steady_state(sim, 40, n_fit=5, steps_per_period=60) / amp
     H_off = linear_raos(db, [w0], U)
     for q in range(2):

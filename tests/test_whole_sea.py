@@ -52,7 +52,7 @@ def test_wave_elevation_is_the_whole_sea(small, seed):
     z = np.array([sim.wave_elevation(0.0, ti) for ti in t])
     assert 4.0 * z.std() == pytest.approx(HS, rel=0.02)
     assert sim.outputs()["wave_elevation_cg"] == pytest.approx(z[0], abs=1e-15)
-    assert 4.0 * math.sqrt(sim.sea.variance) == pytest.approx(HS, rel=1e-5)
+    assert 4.0 * math.sqrt(sim.radiation.sea.variance) == pytest.approx(HS, rel=1e-5)
 
 
 @pytest.mark.parametrize("froude", [0.0, 0.4])
@@ -64,7 +64,7 @@ def test_dropped_fraction_is_the_energy_outside_the_database(small, froude):
     sim = sea(small, forward_speed=U)
     ref = energy_outside(small, U)
     assert ref > 0.08
-    assert sim.sea.frequency.size > N
+    assert sim.radiation.sea.frequency.size > N
     assert sim.outputs()["dropped_wave_energy_fraction"] == pytest.approx(ref, abs=1e-5)
     sim.set_forward_speed(0.5 * U + 0.3)
     assert sim.outputs()["dropped_wave_energy_fraction"] == pytest.approx(
@@ -79,14 +79,14 @@ def test_forces_use_only_the_components_inside_the_database(small, tmp_path, mod
     outside components also move the instantaneous draughts, so the forces differ."""
     whole = sea(small, mode=mode)
     lo, hi = wave_frequency_range(small, 0.0)
-    c = whole.sea
+    c = whole.radiation.sea
     inside = (c.frequency >= lo) & (c.frequency <= hi)
     assert 0 < np.count_nonzero(~inside) < N
     table = tmp_path / "inside.txt"
     np.savetxt(table, np.column_stack((c.frequency, c.amplitude, c.phase))[inside])
     part = sea(small, mode=mode, sea_state="table", wave_table=str(table))
     assert part.outputs()["dropped_wave_energy_fraction"] == 0.0
-    assert part._hmax == whole._hmax              # the step follows the forced components
+    assert part.radiation._hmax == whole.radiation._hmax    # the step follows the forced components
     names = ("heave", "pitch", "heave_force_froude_krylov", "heave_force_diffraction",
              "pitch_moment_froude_krylov", "pitch_moment_diffraction")
     diff = {n: 0.0 for n in names}
@@ -171,7 +171,7 @@ def test_elevation_spectrum_at_speed_has_the_encounter_jacobian(small):
     sim = sea(small, forward_speed=U, wave_components=400)
     dt = 0.05
     t = np.arange(0.0, 4000.0, dt)
-    c = sim.sea
+    c = sim.radiation.sea
     we = c.encounter_frequency(U, small.g)
     z = np.array([sim.wave_elevation(0.0, ti) for ti in t[:5]])
     zf = np.concatenate([np.cos(np.outer(tc, we) + c.phase).dot(c.amplitude)   # the same

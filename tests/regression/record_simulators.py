@@ -174,7 +174,7 @@ def run_python_case(db, name, spec):
     rec = {"outputs": out, "state": np.array(sim.state, dtype=float),
            "serialized": _digest(sim.serialize_state()), "messages": np.array(json.dumps(msgs))}
     if name.startswith("m_"):
-        X = sim.memory_state            # per station: sum of Re, Im and |x| (size)
+        X = sim.radiation.memory_state            # per station: sum of Re, Im and |x| (size)
         rec["memory"] = np.stack((X.real.sum(axis=1), X.imag.sum(axis=1), np.abs(X).sum(axis=1)))
     return rec
 
