@@ -16,18 +16,18 @@ import math
 import numpy as np
 
 from .database import SectionDatabase, load_database
-from .kinematics import wave_elevation
 from .hull_tables import (_COL, _Q, WAVE_COLUMNS, Y_NAMES, HullModel, LinearSystem,
                           fractional_rows, lookup)
 from .physical_range import SimulationError, physical_range_of
 from .ranges import _check_finite
+from .sea_state import elevation_at, make_sea, one_component
 from .section_densities import (diffraction, froude_krylov, hydrostatic, hydrostatic_linear,
                                 radiation, radiation_split_inertia, wave_factor)
 from .simulator_base import RadiationModel, force_detail
 from .simulator_parameters import checked_forms, checked_motion_parameters
 from .station_forces import StationForces, strip_station_forces
 from .strip_theory import radiation_inertia_split
-from .validity import ValidityMonitor
+from .validity import ValidityMonitor, regular_steepness
 from .viscous_damping import ViscousDamping
 
 __all__ = ["FrequencyRadiation", "RADIATION_FORMS", "STATE_VERSION"]
@@ -76,7 +76,7 @@ class FrequencyRadiation(RadiationModel):
         self.sim._ramp_duration = None
         self._prepare()
         self.sim._start_at_rest()
-        self._phase = 0.0
+        self._phase = one_component(self.sea)[2]     # the regular wave's phase: a state
         # validity checks once per step (fmu_src/validity.py): warn / error / ignore
         self.sim.validity = ValidityMonitor(validity, on_validity_warning).bind(db)
         if self.sim.start_from_linear:
@@ -88,6 +88,10 @@ class FrequencyRadiation(RadiationModel):
         p = checked_motion_parameters(wave_amplitude, wave_frequency, forward_speed, mode,
                                       ramp_periods, sinkage, trim, max_step_fraction, point_x,
                                       "fraction of the encounter period")
+        # the regular wave: a sea of one component (fmu_src.sea_state, as the memory model's
+        # sea_state = "regular"); sim.wave_amplitude, sim.wave_frequency read it
+        self.sea = make_sea("regular", None, p.pop("wave_amplitude"), p.pop("wave_frequency"))
+        self._zeta0 = one_component(self.sea)[0]    # its amplitude as a float (the stages')
         for name, value in p.items():
             setattr(self.sim, name, value)
         self.sim.start_from_linear = bool(start_from_linear)
@@ -136,6 +140,7 @@ class FrequencyRadiation(RadiationModel):
         y = dict(zip(Y_NAMES, p.y_rest))
         self._stabilised = self.radiation_form == "stabilised"
         self._w2 = p.omega_e * p.omega_e
+        self._steep = regular_steepness(self._zeta0, self.k)   # fmu_src.validity
         self._lin_coeffs = tuple(float(v) for v in (
             L.A[0, 0], L.A[0, 1], L.A[1, 0], L.A[1, 1],
             L.B[0, 0], L.B[0, 1], L.B[1, 0], L.B[1, 1],
@@ -159,17 +164,15 @@ class FrequencyRadiation(RadiationModel):
     def _prepare_speed(self):
         self._prepare()
 
-    def _regular_wave_frequency(self):
-        return self.sim.wave_frequency
-
     def _set_wave_amplitude(self, amp):
-        if amp != self.sim.wave_amplitude:
-            self.sim.wave_amplitude = amp
-            if self._visc is not None and self._linear:
-                self._prepare_viscous()     # Lorentz linearisation depends on zeta0
+        """After StripSimulator.set_wave changed the sea's amplitude to amp."""
+        self._zeta0 = amp
+        self._steep = regular_steepness(amp, self.k)
+        if self._visc is not None and self._linear:
+            self._prepare_viscous()     # Lorentz linearisation depends on zeta0
 
     def _set_wave_frequency(self, w0):
-        self.sim.wave_frequency = w0
+        """After StripSimulator.set_wave changed the sea's frequency to w0."""
         self._prepare()
 
     # -- state ----------------------------------------------------------------------------------
@@ -243,9 +246,9 @@ class FrequencyRadiation(RadiationModel):
         extra states; X unused)."""
         sim = self.sim
         if t >= self._ramp_end:
-            zr = sim.wave_amplitude
+            zr = self._zeta0
         else:
-            zr = sim.wave_amplitude * sim._ramp(t)
+            zr = self._zeta0 * sim._ramp(t)
         a = zr * math.cos(theta)
         b = zr * math.sin(theta)
         if self._linear:
@@ -298,7 +301,7 @@ class FrequencyRadiation(RadiationModel):
             (-((m11 - M) * acc3 + m12 * acc5 + B33 * v3 + B35 * v5) + k3,
              -(m21 * acc3 + (m22 - I55) * acc5 + B53 * v3 + B55 * v5) + k5), (fv3, fv5),
             round(ncl), round(ncs),
-            zr / sim.wave_amplitude if sim.wave_amplitude > 0 else sim._ramp(t))
+            zr / self._zeta0 if self._zeta0 > 0 else sim._ramp(t))
         # for station_forces (not an output): what the "stabilised" split clips
         d["_clipped_inertia"] = (self._clipped_inertia(m11, m12, m22, A33_0, A35_0, A55_0)
                                  if self._stabilised else None)
@@ -308,13 +311,27 @@ class FrequencyRadiation(RadiationModel):
         """What :meth:`StripSimulator.step` needs: h_max = max_step_fraction T_e, the stage
         :meth:`_rhs` (no extra states), the phase rate omega_e and the phase now."""
         return (self.sim.max_step_fraction * self.encounter_period, self._rhs, None, None,
-                self.omega_e, self._phase, physical_range_of(self.sim), self.sim.wave_amplitude)
+                self.omega_e, self._phase, physical_range_of(self.sim), self._zeta0)
 
     # -- outputs --------------------------------------------------------------------------------
+    def _time_terms(self, t, phase):
+        """cs = R zeta0 (cos theta, sin theta) at time t and phase theta (fmu_src.sea_state.
+        elevation_at; a, b of :func:`lookup`)."""
+        zr = self._zeta0 * self.sim._ramp(t)
+        return np.array((zr * math.cos(phase), zr * math.sin(phase)))
+
     def wave_elevation(self, x=0.0, t=None):
-        """Incident wave elevation (ramped) at x [m] at the current time (eq. 2)."""
-        zr = self.sim.wave_amplitude * self.sim._ramp(self.sim.time if t is None else t)
-        return float(wave_elevation(x, self._phase, zr, self.k))
+        """Incident wave elevation (ramped) at x [m] (scalar or array) at time t (default now;
+        the phase now, eq. 2)."""
+        return elevation_at(x, np.array((self.k,)),
+                            self._time_terms(self.sim.time if t is None else t, self._phase))
+
+    def validity_wave(self, t, phase):
+        """For fmu_src.validity: (the bound of |zeta|, the elevation at the stations (function),
+        None or the steepness message (function)) at time t and phase ``phase``."""
+        zr = self._zeta0 * self.sim._ramp(t)
+        return zr, (lambda: elevation_at(self.sim._hull.x, np.array((self.k,)),
+                                         self._time_terms(t, phase))), self._steep
 
     def _detail(self):
         """The accelerations and force parts of eq. (25) at the current state (outputs)."""
@@ -323,8 +340,7 @@ class FrequencyRadiation(RadiationModel):
 
     def _elevations(self, xs):
         """The (ramped) incident elevation at the points xs [m] now (eq. 2)."""
-        zr = self.sim.wave_amplitude * self.sim._ramp(self.sim.time)
-        return [zr * math.cos(self._phase + self.k * x) for x in xs]
+        return self.wave_elevation(np.array(xs))
 
     def _output_frequencies(self):
         return self.omega_e, self.k
@@ -389,7 +405,7 @@ class FrequencyRadiation(RadiationModel):
         y3, y5, v3, v5 = self.sim._y
         hull, p = self.sim._hull, self._prep
         x, U, w, k, th = hull.x, self.sim.forward_speed, self.omega_e, self.k, self._phase
-        zr = self.sim.wave_amplitude * self.sim._ramp(self.sim.time)
+        zr = self._zeta0 * self.sim._ramp(self.sim.time)
         a, b = zr * math.cos(th), zr * math.sin(th)
         rest = self._station_rest_values()
         wave = wave_factor(x, k, zr, th)
@@ -454,7 +470,7 @@ class FrequencyRadiation(RadiationModel):
     def coefficients(self):
         """A, B (2x2) and the hydrostatic force terms at the current state (diagnostics)."""
         y3, y5, v3, v5 = self.sim._y
-        zr = self.sim.wave_amplitude * self.sim._ramp(self.sim.time)
+        zr = self._zeta0 * self.sim._ramp(self.sim.time)
         if self.sim.mode == "linear":
             return {"A": self._lin.A.copy(), "B": self._lin.B.copy(), "C": self._lin.C.copy()}
         y = dict(zip(Y_NAMES, lookup(self._prep, y3, y5, zr * math.cos(self._phase),

@@ -61,11 +61,11 @@ from .station_forces import StationForces, strip_station_forces
 from .sea_options import (CrossFlowDrag, component_diffraction, has_speed_terms,
                           memory_speed_terms_problem, radiation_coefficients,
                           with_candidate_poles)
-from .sea_state import SEA_STATES, make_sea
+from .sea_state import SEA_STATES, elevation_at, make_sea
 from .step_rule import etd_coefficients, force_frequency, internal_step
 from .physical_range import physical_range_of
-from .validity import (BREAKING_STEEPNESS, SEA_STATE_STEEPNESS, ValidityMonitor,
-                       breaking_steepness_problem)
+from .validity import (SEA_STATE_STEEPNESS, ValidityMonitor, breaking_steepness_problem,
+                       regular_steepness)
 
 __all__ = ["MemoryRadiation", "RADIATION_MODELS", "SEA_OUTPUT_NAMES", "radiation_fit",
            "install_fits"]
@@ -468,10 +468,8 @@ class MemoryRadiation(RadiationModel):
         Hs/lambda_p = 2 pi Hs/(g Tp^2) > 1/15 (DNV-RP-C205), Hs = 4 sqrt(m0) for a table."""
         p, sea, g = self.sim.params, self.sea, self.sim.db.g
         self._steep = None
-        if p["sea_state"] == "regular":
-            H, lam = 2.0 * p["wave_amplitude"], 2.0 * math.pi / float(self.k[0])
-            if H / lam > BREAKING_STEEPNESS:
-                self._steep = lambda: breaking_steepness_problem(H, lam)
+        if sea.regular:
+            self._steep = regular_steepness(sea.amplitude[0], self.k[0])
             return
         hs = (p["significant_wave_height"] if p["sea_state"] != "table"
               else 4.0 * math.sqrt(sea.variance))
@@ -482,9 +480,10 @@ class MemoryRadiation(RadiationModel):
                 symbols=("Hs", "lambda_p"),
                 consequence="a sea state this steep breaks (DNV-RP-C205 limit)")
 
-    def validity_wave(self, t):
+    def validity_wave(self, t, phase=None):
         """For fmu_src.validity: (an upper bound of |zeta| at every station, the elevation at the
-        stations (function), None or the steepness message (function)) at time t."""
+        stations (function), None or the steepness message (function)) at time t (the phases
+        are the sea's at t: ``phase`` unused)."""
         zeta = self._time_terms(t)[1] - self.sim._hull.d_rest
         return float(np.abs(zeta).max()), (lambda: zeta), self._steep
 
@@ -502,22 +501,17 @@ class MemoryRadiation(RadiationModel):
     def _speed_changed(self, U):
         self.sim.params["forward_speed"] = U
 
-    def _regular_wave_frequency(self):
-        p = self.sim.params
-        return p["wave_frequency"] if p["sea_state"] == "regular" else None
-
     def _set_wave_amplitude(self, amp):
+        """After StripSimulator.set_wave changed the sea's amplitude to amp."""
         self.sim.params["wave_amplitude"] = amp
-        self.sea.amplitude[:] = amp
         self._amp2[:] = amp
         self._set_speed_term_vector()
         self._steepness_check()
         self._invalidate_caches()
 
     def _set_wave_frequency(self, w0):
+        """After StripSimulator.set_wave changed the sea's frequency to w0."""
         self.sim.params["wave_frequency"] = w0
-        self.sea.frequency[:] = w0
-        object.__setattr__(self.sea, "peak_frequency", w0)
         self._prepare_speed()
 
     # -- dynamics -------------------------------------------------------------------------------
@@ -885,11 +879,8 @@ class MemoryRadiation(RadiationModel):
 
     def wave_elevation(self, x=0.0, t=None):
         """Incident (ramped) elevation at x [m] (scalar or array) at time t (default now)."""
-        t = self.sim.time if t is None else t
-        cs, _ = self._time_vectors(t)
-        kx = np.outer(np.atleast_1d(np.asarray(x, float)), self.k)
-        z = np.concatenate((np.cos(kx), -np.sin(kx)), axis=1).dot(cs)
-        return float(z[0]) if np.ndim(x) == 0 else z
+        cs, _ = self._time_vectors(self.sim.time if t is None else t)
+        return elevation_at(x, self.k, cs)
 
     def _detail(self):
         """The accelerations and force parts at the current state (outputs)."""

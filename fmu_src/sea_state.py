@@ -26,7 +26,12 @@ seas, deep water):
   ``whole``).
 * :func:`table_components`   a user table (frequency rad/s, amplitude m, phase rad) from a text
   file; components outside the database range are an error that lists them.
-* :func:`regular_component`  the regular wave: one component, phase 0.
+* :func:`regular_component`  the regular wave: one component, phase 0 (``regular`` True: its
+  amplitude and frequency are the ones :meth:`StripSimulator.set_wave` changes,
+  :func:`set_regular_wave`); :func:`one_component` reads it for the frequency radiation model,
+  which refuses a sea of more components (:data:`ONE_COMPONENT_REASON`).
+* :func:`elevation_at`        the elevation of the components at points from their time terms
+  (eq. 2 summed): the one formula of both radiation models' wave outputs.
 """
 from __future__ import annotations
 
@@ -38,7 +43,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["SEA_STATES", "WHOLE_SPECTRUM", "WaveComponents", "jonswap_spectrum", "spectrum_components",
-           "table_components", "regular_component", "make_sea"]
+           "table_components", "regular_component", "make_sea", "one_component",
+           "set_regular_wave", "elevation_at", "ONE_COMPONENT_REASON"]
 
 SEA_STATES = ("regular", "jonswap", "pierson_moskowitz", "table")
 LOG = logging.getLogger(__name__)
@@ -49,6 +55,9 @@ DROPPED_ENERGY_WARNING = 0.01
 WHOLE_SPECTRUM = (0.2, 40.0)
 #: at most this many components for the energy outside the database range
 MAX_OUTSIDE_COMPONENTS = 5000
+#: why radiation_model "frequency" takes one wave component (fmu_src.simulator too)
+ONE_COMPONENT_REASON = ("the frequency-domain coefficients hold for one encounter frequency "
+                        "only")
 
 
 @dataclass(frozen=True)
@@ -59,6 +68,7 @@ class WaveComponents:
     phase: np.ndarray
     dropped_energy_fraction: float = 0.0
     peak_frequency: float = 0.0          # omega_p of the spectrum (regular: the frequency)
+    regular: bool = False                # the regular wave (set_wave changes it)
 
     def wavenumber(self, g):          # eq. (2): k = omega0^2 / g
         return self.frequency ** 2 / g
@@ -241,7 +251,40 @@ def table_components(path, omega_range) -> WaveComponents:
 def regular_component(amplitude, frequency) -> WaveComponents:
     """The regular wave zeta0 cos(omega_e t + k x): one component, phase 0."""
     return WaveComponents(np.array([float(frequency)]), np.array([float(amplitude)]),
-                          np.zeros(1), 0.0, float(frequency))
+                          np.zeros(1), 0.0, float(frequency), regular=True)
+
+
+def one_component(sea: WaveComponents):
+    """(amplitude [m], frequency [rad/s], phase [rad]) of a sea of one component (the regular
+    wave of the frequency radiation model); ValueError naming the reason for more."""
+    n = sea.frequency.size
+    if n != 1:
+        raise ValueError(f"radiation_model = 'frequency' takes a sea of one wave component (the "
+                         f"regular wave), not {n}: {ONE_COMPONENT_REASON} (use "
+                         f"radiation_model = 'memory')")
+    return float(sea.amplitude[0]), float(sea.frequency[0]), float(sea.phase[0])
+
+
+def set_regular_wave(sea: WaveComponents, amplitude=None, frequency=None):
+    """Change the regular wave's amplitude [m] and/or frequency [rad/s] in place (its phase
+    stays; the caller re-prepares what depends on them)."""
+    if not sea.regular:
+        raise ValueError("only the regular wave (sea_state = 'regular') has one amplitude and "
+                         "frequency to change")
+    if amplitude is not None:
+        sea.amplitude[:] = amplitude
+    if frequency is not None:
+        sea.frequency[:] = frequency
+        object.__setattr__(sea, "peak_frequency", float(frequency))
+
+
+def elevation_at(x, k, cs):  # eq. (2) summed: zeta(x) = sum_j a_j cos(theta_j + k_j x)
+    """The elevation at the points x [m] (scalar or array) of components of wavenumbers k
+    [1/m] from their time terms cs = R (a cos theta, a sin theta) (2 n: the ramp R, the
+    amplitudes a and the phases theta now): sum_j c_j cos(k_j x) - s_j sin(k_j x)."""
+    kx = np.outer(np.atleast_1d(np.asarray(x, float)), k)
+    z = np.concatenate((np.cos(kx), -np.sin(kx)), axis=1).dot(cs)
+    return float(z[0]) if np.ndim(x) == 0 else z
 
 
 def make_sea(sea_state, omega_range, wave_amplitude=0.0, wave_frequency=1.0,

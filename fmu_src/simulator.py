@@ -23,6 +23,7 @@ from .memory_speed import MEMORY_SPEED_TERMS_DEFAULT
 from .model import Simulator
 from .sea_options import memory_speed_terms_problem, speed_form_frequency_problem
 from .sea_simulator import RADIATION_MODELS, SeaSimulator
+from .sea_state import ONE_COMPONENT_REASON
 
 __all__ = ["RADIATION_MODELS", "SIMULATORS", "SEA_PARAMETERS", "make_simulator",
            "configuration_problem"]
@@ -47,8 +48,8 @@ def configuration_problem(radiation_model, sea_state="regular", radiation_speed_
         return f"radiation_model = {radiation_model!r} is not one of {RADIATION_MODELS}"
     if sea_state != "regular" and radiation_model != "memory":
         return (f"radiation_model = {radiation_model!r} is not allowed with sea_state = "
-                f"{sea_state!r}: irregular seas need radiation_model = 'memory' (the "
-                f"frequency-domain coefficients hold for one encounter frequency only)")
+                f"{sea_state!r}: irregular seas need radiation_model = 'memory' "
+                f"({ONE_COMPONENT_REASON})")
     if radiation_model == "memory":
         return memory_speed_terms_problem(radiation_speed_terms)
     return speed_form_frequency_problem(memory_speed_terms)

@@ -28,6 +28,7 @@ import numpy as np
 from .kinematics import ramp_factor
 from .physical_range import DRY, PITCH_MAX, SUBMERGED
 from .ranges import _check_finite, checked_amplitude
+from .sea_state import one_component, set_regular_wave
 from .time_domain_loads import LOAD_OUTPUTS, TimeDomainLoads, checked_load_x
 
 __all__ = ["OUTPUT_NAMES", "RadiationModel", "StripSimulator", "SimulatorBase",
@@ -80,8 +81,10 @@ class RadiationModel:
       elevation; ``_output_frequencies()``: (encounter frequency, wavenumber) outputs;
     * ``_check_new_speed(U)``, ``_hold_phases()``, ``_prepare_speed()``, ``_speed_changed(U)``:
       a speed change (prepared for the speed and the draught tables);
-      ``_regular_wave_frequency()``, ``_set_wave_amplitude(a)``, ``_set_wave_frequency(w)``:
-      :meth:`StripSimulator.set_wave`;
+      ``sea`` (fmu_src.sea_state.WaveComponents: the regular wave is a sea of one component,
+      ``regular``), ``_set_wave_amplitude(a)``, ``_set_wave_frequency(w)``: the re-preparation
+      after :meth:`StripSimulator.set_wave` changed the sea;
+      ``validity_wave(t, phase)``: the sea's elevation terms for fmu_src.validity;
     * ``get_state()`` / ``set_state(s)``: the whole state with its own extra states;
       ``static_stiffness_problem()``.
     """
@@ -93,10 +96,6 @@ class RadiationModel:
     #: False t + h (the frequency model, as recorded in its regression matrix; the two differ
     #: in round-off only)
     _stage4_at_next_start = True
-    #: None, or ``validity_wave(t)`` -> (bound of |zeta|, elevation at the stations (function),
-    #: None or the steepness message (function)) for fmu_src.validity (the memory model's sea;
-    #: None: the validity check computes the regular wave's)
-    validity_wave = None
 
     def _hold_phases(self):
         """Keep the wave phases continuous through a change of speed or frequency (the
@@ -289,20 +288,45 @@ class StripSimulator:
         rad._speed_changed(U)
 
     def set_wave(self, amplitude=None, frequency=None):
-        """Change the regular wave's amplitude [m] and/or frequency [rad/s] (phase continuous);
-        nothing for an irregular sea (``_regular_wave_frequency()`` None)."""
+        """Change the regular wave's amplitude [m] and/or frequency [rad/s] (phase continuous):
+        the one component of the strategy's sea (fmu_src.sea_state.set_regular_wave), then the
+        strategy re-prepares what depends on it (``_set_wave_amplitude``,
+        ``_set_wave_frequency``); nothing for an irregular sea."""
         rad = self.radiation
-        w_now = rad._regular_wave_frequency()
-        if w_now is None:
+        sea = rad.sea
+        if not sea.regular:
             return
+        a_now, w_now, _ = one_component(sea)
         if amplitude is not None:
-            rad._set_wave_amplitude(checked_amplitude(amplitude))
+            a = checked_amplitude(amplitude)
+            if a != a_now:
+                set_regular_wave(sea, amplitude=a)
+                rad._set_wave_amplitude(a)
         if frequency is not None:
             w0 = _check_finite("wave_frequency", frequency, "rad/s")
             if w0 != w_now:
                 self._hull.check_frequency_and_speed(w0, self.forward_speed)
                 rad._hold_phases()
+                set_regular_wave(sea, frequency=w0)
                 rad._set_wave_frequency(w0)
+
+    @property
+    def wave_amplitude(self):
+        """The regular wave's amplitude [m]: the one component of the strategy's sea
+        (AttributeError for an irregular sea: ``sim.radiation.sea`` has its components)."""
+        return self._regular_wave()[0]
+
+    @property
+    def wave_frequency(self):
+        """The regular wave's (absolute) frequency [rad/s], as :attr:`wave_amplitude`."""
+        return self._regular_wave()[1]
+
+    def _regular_wave(self):
+        sea = self.radiation.sea
+        if not sea.regular:
+            raise AttributeError("an irregular sea has no one wave_amplitude or wave_frequency "
+                                 "(sim.radiation.sea holds its components)")
+        return one_component(sea)
 
     # -- state ----------------------------------------------------------------------------------
     @property

@@ -54,6 +54,16 @@ class ModelValidityWarning(UserWarning):
     """A step left the validity range of the model (validity = 'warn', Python API)."""
 
 
+def regular_steepness(amplitude, k):
+    """None, or the function giving the steepness message of a regular wave of amplitude
+    [m] and wavenumber k [1/m] steeper than breaking (H/lambda > 1/7; both radiation models'
+    regular wave)."""
+    H, lam = 2.0 * float(amplitude), 2.0 * math.pi / float(k)
+    if H / lam > BREAKING_STEEPNESS:
+        return lambda: breaking_steepness_problem(H, lam)
+    return None
+
+
 def breaking_steepness_problem(heights, wavelengths, what="the wave",
                                limit=BREAKING_STEEPNESS, limit_text="1/7",
                                symbols=("H", "lambda"),
@@ -151,19 +161,10 @@ class ValidityMonitor:
     @staticmethod
     def _wave_terms(sim, t, phase):
         """(zr, elevation, steep): an upper bound of |zeta| at every station at time t, a function
-        giving zeta at the stations and None or a function giving the steepness message.  The
-        regular wave of a fmu_src.model.Simulator here; a SeaSimulator (a sum of components)
-        provides them as ``validity_wave(t)``."""
-        rad = sim.radiation                     # its radiation strategy
-        wave = rad.validity_wave                # None: the regular wave, here
-        if wave is not None:
-            return wave(t)
-        zr = sim.wave_amplitude * sim._ramp(t)
-        steep = None
-        if 2.0 * sim.wave_amplitude * rad.k / (2.0 * math.pi) > BREAKING_STEEPNESS:   # H/lambda
-            def steep():
-                return breaking_steepness_problem(2.0 * sim.wave_amplitude, 2.0 * math.pi / rad.k)
-        return zr, (lambda: zr * np.cos(phase + rad.k * sim.hull.x)), steep
+        giving zeta at the stations and None or a function giving the steepness message: the
+        radiation strategy's ``validity_wave(t, phase)`` (its sea; ``phase`` the regular wave's
+        phase at the end of the step of the frequency model, None for the memory model)."""
+        return sim.radiation.validity_wave(t, phase)
 
     def bind(self, db):
         """Deck and wet-deck heights of the database (inf where absent)."""

@@ -88,3 +88,51 @@ def test_the_strategy_attributes_are_the_strategy_s_not_the_simulator_s(shipped_
         assert sim.growth_rate == sim.radiation.growth_rate
     mem.radiation.fused_stage = False
     assert "fused_stage" not in vars(mem) and mem.radiation._fast_stage() is None
+
+
+@pytest.mark.parametrize("model", ["frequency", "memory"])
+def test_the_regular_wave_is_the_one_component_of_the_strategy_s_sea(shipped_db, model):
+    """Both radiation models hold the regular wave as a sea of one component
+    (fmu_src.sea_state, issue 19): set_wave changes that component, sim.wave_amplitude /
+    wave_frequency read it, and the elevation output is eq. (2) zeta0 cos(w_e t + k x) at
+    constant speed and frequency (w_e = w0 + w0^2 U / g, k = w0^2 / g: computed here, not by
+    the simulator), after a change of amplitude and frequency too (the phase continuous)."""
+    U, g = 1.0, shipped_db.g
+    sim = make_simulator(shipped_db, radiation_model=model, wave_amplitude=0.03,
+                         wave_frequency=5.0, forward_speed=U, ramp_periods=0.0)
+    sea = sim.radiation.sea
+    assert sea.regular and sea.frequency.size == 1
+    assert (sim.wave_amplitude, sim.wave_frequency) == (0.03, 5.0)
+    for _ in range(40):
+        sim.step(0.01)
+    t0, w0 = sim.time, 5.0
+    we, k = w0 + w0 * w0 * U / g, w0 * w0 / g
+    for x in (0.0, 0.4, -0.7):
+        assert sim.wave_elevation(x) == pytest.approx(0.03 * np.cos(we * t0 + k * x), abs=1e-14)
+    sim.set_wave(amplitude=0.02, frequency=4.0)
+    assert (float(sea.amplitude[0]), float(sea.frequency[0])) == (0.02, 4.0)
+    assert (sim.wave_amplitude, sim.wave_frequency) == (0.02, 4.0)
+    for _ in range(30):
+        sim.step(0.01)
+    we2, k2 = 4.0 + 16.0 * U / g, 16.0 / g
+    theta = we * t0 + we2 * (sim.time - t0)          # continuous through the change
+    for x in (0.0, 0.4):
+        assert sim.wave_elevation(x) == pytest.approx(0.02 * np.cos(theta + k2 * x), abs=1e-13)
+    assert sim.outputs()["wave_elevation_cg"] == pytest.approx(0.02 * np.cos(theta), abs=1e-13)
+
+
+def test_the_frequency_model_refuses_a_sea_of_more_components_with_the_reason(shipped_db):
+    """A sea of more than one component has no frequency-model reading (one_component), with
+    the reason configuration_problem gives too (one message, fmu_src.sea_state); an irregular
+    sea has no one wave_amplitude."""
+    from fmu_src.sea_state import ONE_COMPONENT_REASON, one_component
+    mem = make_simulator(shipped_db, radiation_model="memory", sea_state="jonswap",
+                         significant_wave_height=0.05, peak_period=1.4, wave_components=20)
+    n = mem.radiation.sea.frequency.size
+    with pytest.raises(ValueError, match=f"not {n}: {ONE_COMPONENT_REASON}"):
+        one_component(mem.radiation.sea)
+    assert ONE_COMPONENT_REASON in configuration_problem("frequency", "jonswap")
+    with pytest.raises(AttributeError, match="irregular sea"):
+        mem.wave_amplitude
+    mem.set_wave(amplitude=1.0)                     # nothing for an irregular sea
+    assert mem.radiation.sea.amplitude.max() < 0.1
