@@ -18,6 +18,7 @@ import numpy as np
 from .database import SectionDatabase, load_database
 from .hull_tables import (_COL, _Q, WAVE_COLUMNS, Y_NAMES, HullModel, LinearSystem,
                           fractional_rows, lookup)
+from .hydrostatic_rows import hydrostatic_force
 from .physical_range import SimulationError, physical_range_of
 from .ranges import _check_finite
 from .sea_state import elevation_at, make_sea, one_component
@@ -260,8 +261,7 @@ class FrequencyRadiation(RadiationModel):
         else:
             (A33, A35, A53, A55, B33, B35, B53, B55, f3c, f3s, f5c, f5s, d3c, d3s, d5c, d5s,
              H3, H5, HL, HQ3, HQ5, ncl, ncs, A33_0, A35_0, A55_0) = lookup(self._prep, y3, y5, a, b)
-            h3 = H3 - self._h3_rest + HQ3 * y5 * y5
-            h5 = H5 - self._h5_rest + (HL + HQ5 * y5) * y5
+            h3, h5 = hydrostatic_force(H3, H5, HL, HQ3, HQ5, y5, self._h3_rest, self._h5_rest)
             if ncl:
                 sim.clamp_events += int(round(ncl))
         fk3 = f3c * a + f3s * b

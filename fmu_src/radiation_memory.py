@@ -45,6 +45,7 @@ except ImportError:  # pragma: no cover
         _interp = np.interp
 
 from .database import SectionDatabase, load_database
+from .hydrostatic_rows import HYDROSTATIC_SLICE, HydrostaticRows, hydrostatic_force
 from .irregular_excitation import excitation_tables, exciting_forces, station_weight_rows
 from .memory_radiation import (fit_database, memory_fit_problem, memory_pole_layout,
                                memory_pole_rates, memory_readout, per_distinct_pole,
@@ -423,15 +424,9 @@ class MemoryRadiation(RadiationModel):
         self._tt2 = self._tt[0]
         self._xneg2 = np.repeat(self._xneg, 2)
         self._row0l = self._row0.tolist()
-        st = self._static                      # hydrostatic rows of model.lookup (calm water)
-        cols = [Y_NAMES.index(c) for c in ("h3", "h5", "hl", "hq3", "hq5")]
-        ny = len(Y_NAMES)
-        hrows = np.empty((n_x, 2 * len(cols)))                       # the gathered rows
-        self._hs = (np.ascontiguousarray(st.P[n_x:, :3]), st.lo[n_x:].copy(), st.hi[n_x:].copy(),
-                    np.ascontiguousarray(st.table[:, cols + [ny + c for c in cols]]),
-                    np.ones(2 * n_x), np.ones(3), hrows,
-                    hrows.reshape(2 * n_x, len(cols))) if st.uniform else None
-        self._hs_rest = self._hydrostatic_terms(0.0, 0.0)[:2]   # the same arithmetic: 0 at rest
+        # the hydrostatic rows of hull_tables.lookup at the calm-water draughts (fmu_src.
+        # hydrostatic_rows; their rest values by the same arithmetic: 0 at rest)
+        self._hydro = HydrostaticRows(self._static, n_x)
         self._mass, self._inertia = self.sim._hull.mass, self.sim._hull.inertia
         if self.sim.mode == "linear":             # every row at rest, summed over the stations
             j, t = self._level_index(self.sim._hull.d_rest)
@@ -601,20 +596,10 @@ class MemoryRadiation(RadiationModel):
         self._jc = jl
         self._Rt = None
 
-    def _hydrostatic_terms(self, y3, y5):  # eqs. (21)-(23), model.hydrostatic_force_terms
-        """(h3, h5, hl, hq3, hq5) at the calm-water draughts of (heave, pitch): the hydrostatic
-        rows of :func:`fmu_src.model.lookup` only (uniform fine grid), else lookup itself."""
-        if self._hs is None:
-            return lookup(self._static, y3, y5, 0.0, 0.0)[16:21]
-        P, lo, hi, tab, w2, yv, rows, rows2 = self._hs
-        yv[1], yv[2] = y3, y5           # (1, heave, pitch)
-        us = P.dot(yv)
-        np.fmax(us, lo, out=us)         # NaN -> the bottom row, as in C (model.lookup)
-        np.fmin(us, hi, out=us)
-        js = us.astype(np.intp)
-        np.subtract(us, js, out=w2[1::2])
-        tab.take(js, axis=0, out=rows)
-        return w2.dot(rows2).tolist()
+    def _hydrostatic_terms(self, y3, y5):  # eqs. (21)-(23), fmu_src.hydrostatic_rows
+        """(h3, h5, hl, hq3, hq5) at the calm-water draughts of (heave, pitch) (the timing hook
+        of benchmarks/bench_sea_step.py)."""
+        return self._hydro.terms(y3, y5)
 
     def _rhs_fast(self, t, y3, y5, v3, v5, Y):  # eqs. of _rhs, fused
         """Accelerations and memory-state derivatives as :meth:`_rhs` (the same equations to
@@ -669,10 +654,9 @@ class MemoryRadiation(RadiationModel):
             fv3, fv5 = self._drag.G.dot(g).tolist()
         else:
             fv3 = fv5 = 0.0
-        return self._stage_solution(
-            t, f3 + H3 - self._hs_rest[0] + HQ3 * y5 * y5 + self.sim._ext3 + fv3,
-            f5 + H5 - self._hs_rest[1] + (HL + HQ5 * y5) * y5 + self.sim._ext5 + fv5,
-            sums, m3, m5, v3, v5, vu)
+        q3, q5 = hydrostatic_force(H3, H5, HL, HQ3, HQ5, y5, *self._hydro.rest, f3, f5)
+        return self._stage_solution(t, q3 + self.sim._ext3 + fv3, q5 + self.sim._ext5 + fv5,
+                                    sums, m3, m5, v3, v5, vu)
 
     def _stage_solution(self, t, q3, q5, sums, m3, m5, v3, v5, vu):  # eqs. of 13.2
         """(a3, a5, N) of a fused stage: the forces q3, q5 without the radiation, the a_inf
@@ -738,10 +722,8 @@ class MemoryRadiation(RadiationModel):
             Y = self._wbuf.dot(G.reshape(2 * x.size, L))
             ainf, rho, mm = self._radiation_readout(j, tt)
             ys = lookup(self._static, y3, y5, 0.0, 0.0)
-            H3, H5, HL, HQ3, HQ5 = ys[16:21]
             ncs = int(round(ys[22]))
-            h3 = H3 - self._h3_rest + HQ3 * y5 * y5
-            h5 = H5 - self._h5_rest + (HL + HQ5 * y5) * y5
+            h3, h5 = hydrostatic_force(*ys[HYDROSTATIC_SLICE], y5, self._h3_rest, self._h5_rest)
         f3k, f3d, f5k, f5d = exciting_forces(Y, cs, cq)
         W = v3 - x * v5                 # the zero-speed section velocity w
         V = W + U * y5

@@ -136,3 +136,35 @@ def test_the_frequency_model_refuses_a_sea_of_more_components_with_the_reason(sh
         mem.wave_amplitude
     mem.set_wave(amplitude=1.0)                     # nothing for an irregular sea
     assert mem.radiation.sea.amplitude.max() < 0.1
+
+
+def test_the_hydrostatic_force_is_one_for_both_models_and_tends_to_the_linear_restoring(
+        shipped_db):
+    """The hydrostatic force of eqs. (21)-(23) (fmu_src.hydrostatic_rows): the frequency
+    model's (from its fused lookup of every column) and the memory model's (its rows gathered
+    alone) are the same force at the same calm-water state, and for a small displacement it
+    tends to the linear restoring -C xi of the frequency-domain system (C from the waterline
+    integrals, fmu_src.hydrostatics.hydrostatic_coefficients: a second method)."""
+    from fmu_src.hydrostatic_rows import HYDROSTATIC_SLICE, HydrostaticRows
+    from fmu_src.hull_tables import lookup
+    kw = dict(wave_amplitude=0.0, wave_frequency=4.0, forward_speed=1.0, ramp_periods=0.0)
+    freq = make_simulator(shipped_db, radiation_model="frequency", **kw)
+    mem = make_simulator(shipped_db, radiation_model="memory", **kw)
+    C = freq.hull.linear_system(4.0, 1.0).C
+    for xi in ((2e-3, 0.0), (0.0, 3e-3), (-4e-3, -2e-3), (0.02, 0.03)):
+        f = []
+        for sim in (freq, mem):
+            sim.state = [xi[0], xi[1], 0.0, 0.0]
+            o = sim.outputs()
+            f.append(np.array((o["heave_force_hydrostatic"], o["pitch_moment_hydrostatic"])))
+        scale = np.abs(C).max() * max(abs(xi[0]), abs(xi[1]))
+        assert np.abs(f[0] - f[1]).max() <= 1e-12 * scale, xi
+        lin = -C.dot(xi)
+        err = np.abs(f[0] - lin).max() / scale
+        assert (err < 0.02) if max(map(abs, xi)) < 5e-3 else (err > 1e-4), (xi, err)
+    prep = freq.radiation._prep                         # the rows alone = lookup's columns
+    rows = HydrostaticRows(prep, freq.hull.x.size)
+    for y3, y5 in ((0.0, 0.0), (0.01, -0.02)):
+        want = np.array(lookup(prep, y3, y5, 0.0, 0.0)[HYDROSTATIC_SLICE])
+        got = np.array(rows.terms(y3, y5))          # round-off of the sums (h5 ~ 0 at rest)
+        assert np.abs(got - want).max() <= 1e-13 * np.abs(want).max(), (got, want)
