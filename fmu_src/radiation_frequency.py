@@ -25,6 +25,7 @@ from .sea_state import elevation_at, make_sea, one_component
 from .section_densities import (diffraction, froude_krylov, hydrostatic, hydrostatic_linear,
                                 radiation, radiation_split_inertia, wave_factor)
 from .simulator_base import RadiationModel, force_detail
+from .state_layout import STATE_LAYOUT
 from .simulator_parameters import checked_forms, checked_motion_parameters
 from .station_forces import StationForces, strip_station_forces
 from .strip_theory import radiation_inertia_split
@@ -34,7 +35,8 @@ from .viscous_damping import ViscousDamping
 __all__ = ["FrequencyRadiation", "RADIATION_FORMS", "STATE_VERSION"]
 
 RADIATION_FORMS = ("stabilised", "paper")
-STATE_VERSION = 1
+#: the layout of get_state (fmu_src.state_layout; this model's states before it: version 1)
+STATE_VERSION = STATE_LAYOUT
 
 
 class FrequencyRadiation(RadiationModel):
@@ -177,69 +179,61 @@ class FrequencyRadiation(RadiationModel):
         self._prepare()
 
     # -- state ----------------------------------------------------------------------------------
-    def get_state(self):
-        """Full internal state as a plain, JSON-serialisable dict (tables are derived)."""
+    def _state_extras(self):
+        """This model's part of the state (fmu_src.state_layout, under "radiation"): the
+        regular wave's phase and the parameters (the tables are derived from them)."""
+        sim = self.sim
         return {
-            "version": STATE_VERSION, "time": self.sim.time, "phase": self._phase,
-            "state": list(self.sim._y), "external_force": [self.sim._ext3, self.sim._ext5],
-            "wave_amplitude": self.sim.wave_amplitude, "wave_frequency": self.sim.wave_frequency,
-            "forward_speed": self.sim.forward_speed, "mode": self.sim.mode,
-            "ramp_periods": self.sim.ramp_periods, "sinkage": self.sim.sinkage,
-            "trim": self.sim.trim,
-            "max_step_fraction": self.sim.max_step_fraction,
-            "start_from_linear": self.sim.start_from_linear, "point_x": self.sim.point_x,
-            "clamp_events": self.sim.clamp_events, "draught_refinement": self._refinement,
+            "phase": self._phase, "wave_amplitude": sim.wave_amplitude,
+            "wave_frequency": sim.wave_frequency, "forward_speed": sim.forward_speed,
+            "mode": sim.mode, "ramp_periods": sim.ramp_periods, "sinkage": sim.sinkage,
+            "trim": sim.trim, "max_step_fraction": sim.max_step_fraction,
+            "start_from_linear": sim.start_from_linear, "point_x": sim.point_x,
+            "draught_refinement": self._refinement,
             "draught_interpolation": self._interpolation, "radiation_form": self.radiation_form,
             "froude_krylov_form": self.froude_krylov_form,
             "viscous_damping": self.viscous_damping, "hull_interaction": self.hull_interaction,
             "excitation_form": self.excitation_form,
             "radiation_speed_terms": self.radiation_speed_terms,
             "viscous_damping_factor": self.viscous_damping_factor,
-            "ramp_duration": self.sim._ramp_duration,
-            "validity": self.sim.validity.get_state(),
         }
 
-    def set_state(self, s):
-        """Restore a state from :meth:`get_state` (dict) or :meth:`serialize_state` (bytes)."""
-        if isinstance(s, (bytes, bytearray, str)):
-            s = json.loads(s)
-        if not isinstance(s, dict) or s.get("version") != STATE_VERSION:
-            raise ValueError(f"not a Simulator state of version {STATE_VERSION}")
-        try:
-            self._set_parameters(s["wave_amplitude"], s["wave_frequency"], s["forward_speed"],
-                                 s["mode"], s["ramp_periods"], s["sinkage"], s["trim"],
-                                 s["max_step_fraction"], s["start_from_linear"], s["point_x"])
-            if (int(s["draught_refinement"]) != self._refinement
-                    or s["draught_interpolation"] != self._interpolation
-                    or self.sim._hull.sinkage != self.sim.sinkage
-                    or self.sim._hull.trim != self.sim.trim
-                    or s.get("froude_krylov_form", "complete") != self.sim._hull.froude_krylov_form
-                    or s.get("hull_interaction", "full") != self.sim._hull.hull_interaction
-                    or s.get("excitation_form", "paper") != self.sim._hull.excitation_form
-                    or s.get("radiation_speed_terms", "stf")
-                    != self.sim._hull.radiation_speed_terms):
-                self._refinement = int(s["draught_refinement"])
-                self._interpolation = s["draught_interpolation"]
-                self.froude_krylov_form = s.get("froude_krylov_form", "complete")
-                self.hull_interaction = s.get("hull_interaction", "full")
-                self.excitation_form = s.get("excitation_form", "paper")
-                self.radiation_speed_terms = s.get("radiation_speed_terms", "stf")
-                self.sim._hull = HullModel(self.sim.db, self.sim.sinkage, self.sim.trim,
-                                           self._refinement, self._interpolation,
-                                           self.froude_krylov_form, self.hull_interaction,
-                                           self.excitation_form, self.radiation_speed_terms)
-            if s["radiation_form"] not in RADIATION_FORMS:
-                raise ValueError(f"radiation_form {s['radiation_form']!r} is not one of "
-                                 f"{RADIATION_FORMS}")
-            self.radiation_form = s["radiation_form"]
-            self._set_viscous(s.get("viscous_damping", "off"),
-                              s.get("viscous_damping_factor", 1.0))
-            self.sim._ramp_duration = _check_finite("ramp_duration", s["ramp_duration"], "s")
-            self._prepare()
-            self.sim._restore_motion(s)
-            self._phase = _check_finite("phase", s["phase"], "rad")
-        except KeyError as exc:
-            raise ValueError(f"state dict is missing {exc}") from None
+    def _restore_extras(self, s, ramp_duration):
+        """Restore :meth:`_state_extras` ``s`` (StripSimulator.set_state; ``ramp_duration``
+        [s] the state's, before the tables are prepared; a missing key raises KeyError)."""
+        self._set_parameters(s["wave_amplitude"], s["wave_frequency"], s["forward_speed"],
+                             s["mode"], s["ramp_periods"], s["sinkage"], s["trim"],
+                             s["max_step_fraction"], s["start_from_linear"], s["point_x"])
+        if (int(s["draught_refinement"]) != self._refinement
+                or s["draught_interpolation"] != self._interpolation
+                or self.sim._hull.sinkage != self.sim.sinkage
+                or self.sim._hull.trim != self.sim.trim
+                or s.get("froude_krylov_form", "complete") != self.sim._hull.froude_krylov_form
+                or s.get("hull_interaction", "full") != self.sim._hull.hull_interaction
+                or s.get("excitation_form", "paper") != self.sim._hull.excitation_form
+                or s.get("radiation_speed_terms", "stf")
+                != self.sim._hull.radiation_speed_terms):
+            self._refinement = int(s["draught_refinement"])
+            self._interpolation = s["draught_interpolation"]
+            self.froude_krylov_form = s.get("froude_krylov_form", "complete")
+            self.hull_interaction = s.get("hull_interaction", "full")
+            self.excitation_form = s.get("excitation_form", "paper")
+            self.radiation_speed_terms = s.get("radiation_speed_terms", "stf")
+            self.sim._hull = HullModel(self.sim.db, self.sim.sinkage, self.sim.trim,
+                                       self._refinement, self._interpolation,
+                                       self.froude_krylov_form, self.hull_interaction,
+                                       self.excitation_form, self.radiation_speed_terms)
+        if s["radiation_form"] not in RADIATION_FORMS:
+            raise ValueError(f"radiation_form {s['radiation_form']!r} is not one of "
+                             f"{RADIATION_FORMS}")
+        self.radiation_form = s["radiation_form"]
+        self._set_viscous(s.get("viscous_damping", "off"), s.get("viscous_damping_factor", 1.0))
+        self.sim._ramp_duration = ramp_duration
+        self._prepare()
+        self._phase = _check_finite("phase", s["phase"], "rad")
+
+    def _restored(self):
+        """After StripSimulator.set_state restored the motion (nothing kept to forget)."""
 
     # -- dynamics -------------------------------------------------------------------------------
     def _rhs(self, t, theta, y3, y5, v3, v5, X=None, detail=False):

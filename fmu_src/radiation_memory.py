@@ -63,6 +63,7 @@ from .sea_options import (CrossFlowDrag, component_diffraction, has_speed_terms,
                           memory_speed_terms_problem, radiation_coefficients,
                           with_candidate_poles)
 from .sea_state import SEA_STATES, elevation_at, make_sea
+from .state_layout import STATE_LAYOUT
 from .step_rule import etd_coefficients, force_frequency, internal_step
 from .physical_range import physical_range_of
 from .validity import (SEA_STATE_STEEPNESS, ValidityMonitor, breaking_steepness_problem,
@@ -73,8 +74,9 @@ __all__ = ["MemoryRadiation", "RADIATION_MODELS", "SEA_OUTPUT_NAMES", "radiation
 
 
 RADIATION_MODELS = ("frequency", "memory")
-#: 2: the memory states per distinct pole and input signal (issue 21; 1: per station, refused)
-SEA_STATE_VERSION = 2
+#: the layout of get_state (fmu_src.state_layout; this model's states before it: version 2,
+#: the memory states per distinct pole and input signal, issue 21; 1: per station, refused)
+SEA_STATE_VERSION = STATE_LAYOUT
 SEA_OUTPUT_NAMES = OUTPUT_NAMES          # the same names as the regular-wave Simulator
 
 _FITS = weakref.WeakKeyDictionary()
@@ -814,45 +816,32 @@ class MemoryRadiation(RadiationModel):
         Y_b of xi5' (fmu_src.memory_radiation.memory_pole_layout; poles :attr:`_poles`)."""
         return self._Y.copy()
 
-    def get_state(self):
-        """Full state as a JSON-serialisable dict (the tables are derived from the parameters)."""
-        return {
-            "version": SEA_STATE_VERSION, "kind": "SeaSimulator", "params": dict(self.sim.params),
-            "time": self.sim.time, "t_ref": self._t_ref, "theta_ref": self._theta_ref.tolist(),
-            "state": list(self.sim._y), "memory_re": self._Y.real.ravel().tolist(),
-            "memory_im": self._Y.imag.ravel().tolist(),
-            "external_force": [self.sim._ext3, self.sim._ext5],
-            "ramp_duration": self.sim._ramp_duration,
-            "clamp_events": self.sim.clamp_events, "validity": self.sim.validity.get_state(),
-        }
+    def _state_extras(self):
+        """This model's part of the state (fmu_src.state_layout, under "radiation"): the
+        parameters (the tables and the sea are derived from them), the phase reference, the
+        memory states per distinct pole."""
+        return {"params": dict(self.sim.params), "t_ref": self._t_ref,
+                "theta_ref": self._theta_ref.tolist(),
+                "memory_re": self._Y.real.ravel().tolist(),
+                "memory_im": self._Y.imag.ravel().tolist()}
 
-    def set_state(self, s):
-        """Restore from :meth:`get_state` (dict) or :meth:`serialize_state` (bytes)."""
-        if isinstance(s, (bytes, bytearray, str)):
-            s = json.loads(s)
-        if isinstance(s, dict) and s.get("kind") == "SeaSimulator" and s.get("version") == 1:
-            raise ValueError("a SeaSimulator state of version 1 (memory states per station, "
-                             "before issue 21) cannot be restored: this version keeps them per "
-                             f"distinct pole (state version {SEA_STATE_VERSION}); run the case "
-                             "again from its start")
-        if not isinstance(s, dict) or s.get("version") != SEA_STATE_VERSION \
-                or s.get("kind") != "SeaSimulator":
-            raise ValueError(f"not a SeaSimulator state of version {SEA_STATE_VERSION}")
-        try:
-            if s["params"] != self.sim.params:
-                self.__init__(self.sim, self.sim.db, **s["params"],     # this strategy again
-                              on_validity_warning=self.sim.validity.on_warning)
-            th = np.array(s["theta_ref"], dtype=float)
-            X = np.array(s["memory_re"], float) + 1j * np.array(s["memory_im"], float)
-            if th.shape != self._theta_ref.shape or X.size != self._Y.size:
-                raise ValueError("state does not match the sea/memory dimensions")
-            self._set_phase_reference(_check_finite("t_ref", s["t_ref"], "s"), th)
-            self._Y = X.reshape(self._Y.shape)
-            self.sim._ramp_duration = float(s["ramp_duration"])
-            self.sim._restore_motion(s)
-            self._invalidate_caches()
-        except KeyError as exc:
-            raise ValueError(f"state dict is missing {exc}") from None
+    def _restore_extras(self, s, ramp_duration):
+        """Restore :meth:`_state_extras` ``s`` (StripSimulator.set_state; ``ramp_duration``
+        [s] the state's; a missing key raises KeyError)."""
+        if s["params"] != self.sim.params:
+            self.__init__(self.sim, self.sim.db, **s["params"],     # this strategy again
+                          on_validity_warning=self.sim.validity.on_warning)
+        th = np.array(s["theta_ref"], dtype=float)
+        X = np.array(s["memory_re"], float) + 1j * np.array(s["memory_im"], float)
+        if th.shape != self._theta_ref.shape or X.size != self._Y.size:
+            raise ValueError("state does not match the sea/memory dimensions")
+        self._set_phase_reference(_check_finite("t_ref", s["t_ref"], "s"), th)
+        self._Y = X.reshape(self._Y.shape)
+        self.sim._ramp_duration = ramp_duration
+
+    def _restored(self):
+        """After StripSimulator.set_state restored the motion: forget the kept time terms."""
+        self._invalidate_caches()
 
     # -- outputs --------------------------------------------------------------------------------
     @property

@@ -29,6 +29,7 @@ from .kinematics import ramp_factor
 from .physical_range import DRY, PITCH_MAX, SUBMERGED
 from .ranges import _check_finite, checked_amplitude
 from .sea_state import one_component, set_regular_wave
+from .state_layout import STATE_LAYOUT, upgraded
 from .time_domain_loads import LOAD_OUTPUTS, TimeDomainLoads, checked_load_x
 
 __all__ = ["OUTPUT_NAMES", "RadiationModel", "StripSimulator", "SimulatorBase",
@@ -85,7 +86,8 @@ class RadiationModel:
       ``regular``), ``_set_wave_amplitude(a)``, ``_set_wave_frequency(w)``: the re-preparation
       after :meth:`StripSimulator.set_wave` changed the sea;
       ``validity_wave(t, phase)``: the sea's elevation terms for fmu_src.validity;
-    * ``get_state()`` / ``set_state(s)``: the whole state with its own extra states;
+    * ``_state_extras()`` / ``_restore_extras(s, ramp_duration)``, ``_restored()``: its part
+      of :meth:`StripSimulator.get_state` / ``set_state`` (fmu_src.state_layout);
       ``static_stiffness_problem()``.
     """
 
@@ -384,12 +386,27 @@ class StripSimulator:
         return self.radiation.static_stiffness_problem()
 
     def get_state(self):
-        """Full internal state as a plain, JSON-serialisable dict (the strategy's layout)."""
-        return self.radiation.get_state()
+        """Full internal state as a plain, JSON-serialisable dict (fmu_src.state_layout): the
+        motion part written once here, the radiation strategy's parameters, phases and extra
+        states under "radiation" (new containers every call)."""
+        rad = self.radiation
+        return {"layout": STATE_LAYOUT, "radiation_model": rad.radiation_model,
+                "time": self.time, "state": list(self._y),
+                "external_force": [self._ext3, self._ext5], "clamp_events": self.clamp_events,
+                "ramp_duration": self._ramp_duration, "validity": self.validity.get_state(),
+                "radiation": rad._state_extras()}
 
     def set_state(self, s):
-        """Restore a state from :meth:`get_state` (dict) or :meth:`serialize_state` (bytes)."""
-        self.radiation.set_state(s)
+        """Restore a state from :meth:`get_state` (dict) or :meth:`serialize_state` (bytes);
+        the states of the layouts before (fmu_src.state_layout.upgraded) load too."""
+        s = upgraded(s, self.radiation.radiation_model)
+        try:
+            ramp = _check_finite("ramp_duration", s["ramp_duration"], "s")
+            self.radiation._restore_extras(s["radiation"], ramp)
+            self._restore_motion(s)
+            self.radiation._restored()
+        except KeyError as exc:
+            raise ValueError(f"state dict is missing {exc}") from None
 
     def station_forces(self, detail=None):
         """Per-station force densities at the current state (fmu_src.station_forces; the

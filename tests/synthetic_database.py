@@ -257,7 +257,7 @@ def steady_state(sim, n_periods, n_fit=5, steps_per_period=100, record=False):
     for i in range(n):
         sim.step(dt)
         if i >= n - keep:
-            rows.append((sim.time, sim.get_state()["phase"], *sim.state[:2]))
+            rows.append((sim.time, sim.get_state()["radiation"]["phase"], *sim.state[:2]))
     r = np.array(rows)
     th = r[:, 1]
     X = np.stack([np.cos(th), np.sin(th), np.ones_like(th), np.cos(2 * th), np.sin(2 * th)], 1)

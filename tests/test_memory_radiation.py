@@ -59,7 +59,8 @@ def start_harmonic(sim, H):
     p = sim.radiation._poles
     X = vh[:, None] / (2 * (-1j * w - p)) + np.conj(vh)[:, None] / (2 * (1j * w - p))
     st = sim.get_state()
-    st["memory_re"], st["memory_im"] = X.real.ravel().tolist(), X.imag.ravel().tolist()
+    st["radiation"]["memory_re"] = X.real.ravel().tolist()
+    st["radiation"]["memory_im"] = X.imag.ravel().tolist()
     sim.set_state(st)
 
 
@@ -344,12 +345,17 @@ def test_state_of_version_1_is_refused_with_a_message(wigley_db):
     memory has the wrong size is refused too."""
     sim = SeaSimulator(wigley_db, wave_amplitude=0.03, mode="linear")
     st = sim.get_state()
-    old = dict(st, version=1, memory_re=[0.0] * sim.radiation.memory_state.size,
+    flat = {k: v for k, v in st.items() if k not in ("layout", "radiation_model", "radiation")}
+    flat.update(st["radiation"])                    # the layout of the SeaSimulator states
+    old = dict(flat, version=1, kind="SeaSimulator",
+               memory_re=[0.0] * sim.radiation.memory_state.size,
                memory_im=[0.0] * sim.radiation.memory_state.size)
     with pytest.raises(ValueError, match="version 1 .*per station.*per distinct pole"):
         sim.set_state(old)
+    rad = st["radiation"]
     with pytest.raises(ValueError, match="memory dimensions"):
-        sim.set_state(dict(st, memory_re=st["memory_re"][:-1], memory_im=st["memory_im"][:-1]))
+        sim.set_state(dict(st, radiation=dict(rad, memory_re=rad["memory_re"][:-1],
+                                              memory_im=rad["memory_im"][:-1])))
 
 
 def test_memory_state_of_the_harmonic_pole_states_is_the_per_station_solution(wigley_db):

@@ -168,3 +168,51 @@ def test_the_hydrostatic_force_is_one_for_both_models_and_tends_to_the_linear_re
         want = np.array(lookup(prep, y3, y5, 0.0, 0.0)[HYDROSTATIC_SLICE])
         got = np.array(rows.terms(y3, y5))          # round-off of the sums (h5 ~ 0 at rest)
         assert np.abs(got - want).max() <= 1e-13 * np.abs(want).max(), (got, want)
+
+
+#: the keys of the states main (97eb7ce) wrote: Simulator.get_state (version 1) and
+#: SeaSimulator.get_state (version 2), as their code listed them
+MAIN_FREQUENCY_KEYS = {
+    "version", "time", "phase", "state", "external_force", "wave_amplitude", "wave_frequency",
+    "forward_speed", "mode", "ramp_periods", "sinkage", "trim", "max_step_fraction",
+    "start_from_linear", "point_x", "clamp_events", "draught_refinement",
+    "draught_interpolation", "radiation_form", "froude_krylov_form", "viscous_damping",
+    "hull_interaction", "excitation_form", "radiation_speed_terms", "viscous_damping_factor",
+    "ramp_duration", "validity"}
+MAIN_MEMORY_KEYS = {
+    "version", "kind", "params", "time", "t_ref", "theta_ref", "state", "memory_re",
+    "memory_im", "external_force", "ramp_duration", "clamp_events", "validity"}
+
+
+@pytest.mark.parametrize("model", ["frequency", "memory"])
+def test_one_state_layout_and_the_states_main_wrote_still_load(shipped_db, model):
+    """get_state: the motion part once, the strategy's part under "radiation"
+    (fmu_src.state_layout); a state in the layout main wrote (every key at the top level, as
+    listed above) loads into a simulator built with other parameters and continues
+    bit-identically with the original; another model's state and an unknown version are
+    refused with a message naming them."""
+    import json
+    kw = dict(wave_amplitude=0.03, wave_frequency=4.5, forward_speed=1.0, ramp_periods=1.0)
+    a = make_simulator(shipped_db, radiation_model=model, **kw)
+    a.set_external_force(3.0, -1.0)
+    for _ in range(30):
+        a.step(0.01)
+    st = a.get_state()
+    assert st["layout"] == 3 and st["radiation_model"] == model
+    old = {k: v for k, v in st.items() if k not in ("layout", "radiation_model", "radiation")}
+    old.update(st["radiation"])
+    old.update({"version": 1} if model == "frequency" else {"version": 2, "kind": "SeaSimulator"})
+    assert set(old) == (MAIN_FREQUENCY_KEYS if model == "frequency" else MAIN_MEMORY_KEYS)
+    b = make_simulator(shipped_db, radiation_model=model, wave_frequency=3.0)
+    b.set_state(json.dumps(old).encode())
+    assert b.get_state() == st
+    for _ in range(20):
+        a.step(0.01)
+        b.step(0.01)
+    assert np.array_equal(a.state, b.state) and a.outputs() == b.outputs()
+    other = make_simulator(shipped_db, radiation_model="memory" if model == "frequency"
+                           else "frequency")
+    with pytest.raises(ValueError, match=f"radiation_model = '{model}' cannot be restored"):
+        other.set_state(st)
+    with pytest.raises(ValueError, match="not a simulator state of layout 3.*version 7"):
+        b.set_state(dict(old, version=7))
