@@ -429,6 +429,7 @@ class MemoryRadiation(RadiationModel):
         # the hydrostatic rows of hull_tables.lookup at the calm-water draughts (fmu_src.
         # hydrostatic_rows; their rest values by the same arithmetic: 0 at rest)
         self._hydro = HydrostaticRows(self._static, n_x)
+        self._hydrostatic_terms = self._hydro.terms       # bound once (the stage's hot path)
         self._mass, self._inertia = self.sim._hull.mass, self.sim._hull.inertia
         if self.sim.mode == "linear":             # every row at rest, summed over the stations
             j, t = self._level_index(self.sim._hull.d_rest)
@@ -600,7 +601,8 @@ class MemoryRadiation(RadiationModel):
 
     def _hydrostatic_terms(self, y3, y5):  # eqs. (21)-(23), fmu_src.hydrostatic_rows
         """(h3, h5, hl, hq3, hq5) at the calm-water draughts of (heave, pitch) (the timing hook
-        of benchmarks/bench_sea_step.py)."""
+        of benchmarks/bench_sea_step.py; each instance binds ``self._hydro.terms`` under this
+        name when it prepares its tables, this method is its fallback)."""
         return self._hydro.terms(y3, y5)
 
     def _rhs_fast(self, t, y3, y5, v3, v5, Y):  # eqs. of _rhs, fused
