@@ -112,7 +112,8 @@ class Simulator(StripSimulator):
     A thin subclass of the one simulator :class:`fmu_src.simulator_base.StripSimulator` whose
     ``__init__`` picks the radiation strategy
     :class:`fmu_src.radiation_frequency.FrequencyRadiation` (its code: stage, tables, phase,
-    state layout, diagnostics such as ``linear_system``, ``growth_rate``, ``coefficients``).
+    its part of the state, diagnostics: ``sim.radiation.linear_system``,
+    ``sim.radiation.coefficients()``; ``sim.growth_rate`` is the simulator's property).
     """
 
     radiation_model = "frequency"

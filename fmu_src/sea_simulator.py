@@ -39,8 +39,9 @@ class SeaSimulator(StripSimulator):
 
     A thin subclass of the one simulator :class:`fmu_src.simulator_base.StripSimulator` whose
     ``__init__`` picks the radiation strategy :class:`fmu_src.radiation_memory.MemoryRadiation`
-    (its code: the sea, the memory fit and states, the stages, the state layout, diagnostics
-    such as ``state_matrix``, ``growth_rate``, ``static_pitch_stiffness``).
+    (its code: the sea, the memory fit and states, the stages, its part of the state,
+    diagnostics: ``sim.radiation.state_matrix()``, ``sim.radiation.static_pitch_stiffness()``;
+    ``sim.growth_rate`` is the simulator's property).
     """
 
     PARAMETERS = MemoryRadiation.PARAMETERS
