@@ -180,14 +180,18 @@ int cat_sim_set_state(CatSimulator *s, const CatDatabase *db, const CatSimState 
     return 0;
 }
 
+/* the frequency strategy's part of a speed change: the regular wave at the new speed */
+static int speed_check(void *ctx, double U, char *err) {
+    CatSimulator *s = ctx;
+    return cat_check_frequency_and_speed(&s->hull, s->st.ks.wave_frequency, U, err);
+}
+
+static int speed_prepare(void *ctx, char *err) { return sim_prepare(ctx, err); }
+
+static const CatSpeedStrategy FREQUENCY_SPEED = {speed_check, NULL, speed_prepare};
+
 int cat_sim_set_forward_speed(CatSimulator *s, double U, char *err) {
-    if (cat_check_frequency_and_speed(&s->hull, s->st.ks.wave_frequency, U, err) != 0) return -1;
-    if (U != s->st.ks.forward_speed) {
-        double old = s->st.ks.forward_speed;
-        s->st.ks.forward_speed = U;
-        if (sim_prepare(s, err) != 0) { s->st.ks.forward_speed = old; return -1; }
-    }
-    return 0;
+    return cat_set_forward_speed(&FREQUENCY_SPEED, s, &s->hull, &s->st.ks, U, err);
 }
 
 int cat_sim_set_wave(CatSimulator *s, double amplitude, double frequency, char *err) {

@@ -355,32 +355,20 @@ fail:
 }
 
 /* ------------------------------------------------------------------ parameters */
-int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
-    double uhi, old = s->st.ks.forward_speed;
-    char r[40];
-    if (!isfinite(U)) {
-        cat_repr(U, r, sizeof r);
-        cat_fail(err, "forward_speed = %s is not finite; forward_speed must be a finite number "
-                 "in m/s", r);
-        return -1;
-    }
-    if (U == s->st.ks.forward_speed) return 0;
-    uhi = cat_forward_speed_max(s->db, 0.0);
-    if (!(0.0 <= U && U <= uhi * (1 + 1e-9))) {
-        cat_fail(err, "forward_speed = %.6g m/s is outside the allowed range [0, %.6g] m/s", U,
-                 uhi);
-        return -1;
-    }
+/* the memory strategy's part of a speed change: the phases held (the encounter frequencies
+ * change), the excitation tables of the new speed */
+static void speed_hold_phases(void *ctx) {
+    CatSea *s = ctx;
     cat_sea_theta(s, s->st.ks.time, s->theta_ref);        /* phases continuous */
     cat_sea_phase_reference(s, s->st.ks.time, s->theta_ref);
-    s->st.ks.forward_speed = U;
-    if (prepare_speed(s, err) != 0) {
-        char e2[CAT_ERRLEN];
-        s->st.ks.forward_speed = old;
-        prepare_speed(s, e2);
-        return -1;
-    }
-    return 0;
+}
+
+static int speed_prepare(void *ctx, char *err) { return prepare_speed(ctx, err); }
+
+static const CatSpeedStrategy MEMORY_SPEED = {NULL, speed_hold_phases, speed_prepare};
+
+int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
+    return cat_set_forward_speed(&MEMORY_SPEED, s, &s->hull, &s->st.ks, U, err);
 }
 
 /* memory_speed.static_pitch_stiffness: C55 - U^2 (w - e x) @ c, c = a(0) of the fit (a_inf -

@@ -118,6 +118,35 @@ int cat_step(const CatStrategy *S, void *ctx, const CatStep *p, double y[4], dou
     return 0;
 }
 
+int cat_set_forward_speed(const CatSpeedStrategy *S, void *ctx, const CatHull *hull,
+                          CatKernelState *ks, double U, char *err) {
+    double uhi, old = ks->forward_speed;
+    char r[40];
+    if (!isfinite(U)) {
+        cat_repr(U, r, sizeof r);
+        cat_fail(err, "forward_speed = %s is not finite; forward_speed must be a finite number "
+                 "in m/s", r);
+        return -1;
+    }
+    if (U == old) return 0;
+    uhi = cat_forward_speed_max(hull->db, 0.0);
+    if (!(0.0 <= U && U <= uhi * (1 + 1e-9))) {
+        cat_fail(err, "forward_speed = %.6g m/s is outside the allowed range [0, %.6g] m/s", U,
+                 uhi);
+        return -1;
+    }
+    if (S->check && S->check(ctx, U, err)) return -1;
+    if (S->hold_phases) S->hold_phases(ctx);
+    ks->forward_speed = U;
+    if (S->prepare(ctx, err) != 0) {         /* rolled back: the old speed's tables */
+        char e2[CAT_ERRLEN];
+        ks->forward_speed = old;
+        S->prepare(ctx, e2);
+        return -1;
+    }
+    return 0;
+}
+
 int cat_kernel_state_problem(const CatKernelState *k, const char *who, char *why, size_t n) {
     const double dyn[] = {k->time, k->y[0], k->y[1], k->y[2], k->y[3], k->ext3, k->ext5,
                           k->ramp_duration, k->forward_speed, k->wave_amplitude,
