@@ -558,6 +558,12 @@ static int set_speed(Model *m, double U) {
            || cat_sea_static_problem(&m->sea, m->err, CAT_ERRLEN) ? -1 : 0;
 }
 
+/* sim.set_wave (simulator.c cat_set_wave through the built strategy); 0 or -1 (err) */
+static int kernel_set_wave(Model *m, double amplitude, double frequency, char *err) {
+    return m->memory ? cat_sea_set_wave(&m->sea, amplitude, frequency, err)
+                     : cat_sim_set_wave(&m->sim, amplitude, frequency, err);
+}
+
 static int kernel_step(Model *m, double dt) {
     return m->memory ? cat_sea_step(&m->sea, dt, m->err) : cat_sim_step(&m->sim, dt, m->err);
 }
@@ -781,15 +787,14 @@ static void set_values(Model *m, const char *fn, const fmi2ValueReference vr[], 
             return;
         }
         /* model_parameters_changed: sim.set_wave(amplitude, frequency) */
-        if (m->memory ? cat_sea_set_wave(&m->sea, m->s.val[VR_wave_amplitude],
-                                         m->s.val[VR_wave_frequency], m->err) != 0
-            : cat_sim_set_wave(&m->sim, m->s.val[VR_wave_amplitude], m->s.val[VR_wave_frequency],
-                               m->err) != 0) {
+        if (kernel_set_wave(m, m->s.val[VR_wave_amplitude], m->s.val[VR_wave_frequency],
+                            m->err) != 0) {
+            char e2[CAT_ERRLEN];
             for (vr2 = 0; vr2 < N_VARS; vr2++)
                 if (VARS[vr2].causality == C_PARAMETER) m->s.val[vr2] = previous[vr2];
-            if (m->memory) cat_sea_set_wave(&m->sea, m->s.val[VR_wave_amplitude],
-                                            m->sea.st.ks.wave_frequency, m->err);
-            else m->sim.st.ks.wave_amplitude = m->s.val[VR_wave_amplitude];
+            /* the refused frequency left the old one: the old amplitude back */
+            kernel_set_wave(m, m->s.val[VR_wave_amplitude], kernel_state(m)->wave_frequency,
+                            e2);
             fail(m, "%s: ValueError: %s", fn, m->err);
         }
     }

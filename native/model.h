@@ -169,6 +169,15 @@ typedef struct {
     double validity_last[N_VC];
 } CatKernelState;
 
+/* the sea of either radiation strategy (fmu_src/sea_state.py WaveComponents; sea_state.c, its
+ * functions in sea.h): components omega0 [rad/s], a [m], phi [rad]; a regular wave is a sea of
+ * one component (cat_regular_component), the only sea of the frequency strategy */
+typedef struct {
+    int n;
+    double *frequency, *amplitude, *phase;    /* omega0 [rad/s], a [m], phi [rad] */
+    double dropped_energy_fraction, peak_frequency;
+} CatWaves;
+
 /* everything that evolves in time or is set by the host: plain data (FMU state) */
 typedef struct {
     CatKernelState ks;
@@ -177,7 +186,8 @@ typedef struct {
     int viscous_damping;                 /* 0 off, 1 on */
     double viscous_damping_factor;
     double ramp_periods, sinkage, trim, max_step_fraction, point_x;
-    double phase;                        /* the regular wave's phase */
+    double phase;                        /* the regular wave's phase theta at time (its
+                                          * reference: sea.h cat_waves_theta, t_ref = time) */
     int validity;                        /* CAT_VALIDITY_* */
 } CatSimState;
 
@@ -186,6 +196,8 @@ typedef struct {
     CatTables tab;
     int have_hull;
     CatSimState st;
+    CatWaves sea;             /* the regular wave: one component (amplitude, frequency of st) */
+    double *zeta;             /* the wave elevation at the stations (the validity checks) */
     double omega_e, k, encounter_period, ramp_end;
     /* viscous cross-flow drag (viscous.c): per station c, the wave velocity factors, the
      * Lorentz coefficient (linear mode) and the linear-system terms B_V, C_V, F_V */
@@ -227,6 +239,9 @@ int cat_sim_step(CatSimulator *s, double dt, char *err);
 int cat_sim_outputs(CatSimulator *s, double out[N_OUTPUTS], char *err);
 /* Simulator.set_state: restore a state (hull and tables re-derived when needed) */
 int cat_sim_set_state(CatSimulator *s, const CatDatabase *db, const CatSimState *st, char *err);
+/* the frequency strategy's sea: 0 for one component, or 1 with the reason (a sea of more
+ * components needs the memory strategy) */
+int cat_sim_sea_problem(const CatWaves *sea, char *err);
 
 /* the linear system at rest without the viscous drag (Z, F of LinearSystem.response) and a
  * complex 2x2 solve */

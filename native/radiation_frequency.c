@@ -6,6 +6,7 @@
  */
 #include "loads.h"
 #include "model.h"
+#include "sea.h"
 #include "section_values.h"
 #include "simulator.h"
 #include "validity.h"
@@ -37,7 +38,7 @@ static void radiation_inertia_split(double M, double I55, double A33, double A35
  * Simulator (model.py Simulator)
  * ---------------------------------------------------------------------------------------- */
 static int sim_prepare(CatSimulator *s, char *err) {              /* Simulator._prepare */
-    if (cat_prepare(&s->hull, s->st.ks.wave_frequency, s->st.ks.forward_speed, &s->tab, err) != 0)
+    if (cat_prepare(&s->hull, s->sea.frequency[0], s->st.ks.forward_speed, &s->tab, err) != 0)
         return -1;
     s->omega_e = s->tab.omega_e;
     s->k = s->tab.k;
@@ -57,7 +58,7 @@ static int sim_hull(CatSimulator *s, const CatDatabase *db, char *err) {
     if (s->have_hull) {
         cat_viscous_free(s); cat_tables_free(&s->tab); cat_hull_free(&s->hull);
         free(s->rest_station);
-        s->rest_station = s->out_station = NULL;
+        s->rest_station = s->out_station = s->zeta = NULL;
         s->have_hull = 0;
     }
     if (cat_hull_init(&s->hull, db, s->st.sinkage, s->st.trim, err) != 0) return -1;
@@ -65,14 +66,15 @@ static int sim_hull(CatSimulator *s, const CatDatabase *db, char *err) {
     s->hull.excitation_form = s->st.excitation_form;
     s->hull.hull_interaction = s->st.hull_interaction;
     s->hull.radiation_speed_terms = s->st.radiation_speed_terms;
-    s->rest_station = malloc(2 * (size_t)s->hull.n_x * CAT_NSV * sizeof(double));
+    s->rest_station = malloc((2 * (size_t)CAT_NSV + 1) * s->hull.n_x * sizeof(double));
     s->out_station = s->rest_station ? s->rest_station + (size_t)s->hull.n_x * CAT_NSV : NULL;
+    s->zeta = s->out_station ? s->out_station + (size_t)s->hull.n_x * CAT_NSV : NULL;
     if (!s->rest_station || cat_tables_alloc(&s->tab, &s->hull) != 0
         || cat_viscous_alloc(s) != 0) {
         cat_tables_free(&s->tab);
         cat_hull_free(&s->hull);
         free(s->rest_station);
-        s->rest_station = s->out_station = NULL;
+        s->rest_station = s->out_station = s->zeta = NULL;
         cat_fail(err, "out of memory");
         return -1;
     }
@@ -129,7 +131,7 @@ static void init_from_linear(CatSimulator *s) {                 /* Simulator._in
     int j;
     linear_response(s, Hr, Hi);
     for (j = 0; j < 2; j++) {
-        double hr = Hr[j] * s->st.ks.wave_amplitude, hi = Hi[j] * s->st.ks.wave_amplitude;
+        double hr = Hr[j] * s->sea.amplitude[0], hi = Hi[j] * s->sea.amplitude[0];
         double pr = hr * er - hi * ei, pi = hr * ei + hi * er;     /* H e */
         s->st.ks.y[j] = pr;
         s->st.ks.y[2 + j] = w * pi;                                  /* Re(-i w H e) */
@@ -139,7 +141,16 @@ static void init_from_linear(CatSimulator *s) {                 /* Simulator._in
 void cat_sim_free(CatSimulator *s) {
     if (s->have_hull) { cat_viscous_free(s); cat_tables_free(&s->tab); cat_hull_free(&s->hull); }
     free(s->rest_station);
+    cat_waves_free(&s->sea);
     memset(s, 0, sizeof *s);
+}
+
+int cat_sim_sea_problem(const CatWaves *sea, char *err) {
+    if (sea->n == 1) return 0;
+    cat_fail(err, "radiation_model = 'frequency' takes one regular wave, not a sea of %d "
+             "components: irregular seas need radiation_model = 'memory' (the "
+             "frequency-domain coefficients hold for one encounter frequency only)", sea->n);
+    return 1;
 }
 
 int cat_sim_init(CatSimulator *s, const CatDatabase *db, const CatSimState *params, char *err) {
@@ -153,7 +164,17 @@ int cat_sim_init(CatSimulator *s, const CatDatabase *db, const CatSimState *para
     s->st.ks.ramp_duration = -1.0;
     memset(s->st.ks.validity_active, 0, sizeof s->st.ks.validity_active);   /* no episode yet */
     memset(s->st.ks.validity_last, 0, sizeof s->st.ks.validity_last);
-    if (sim_hull(s, db, err) != 0 || sim_prepare(s, err) != 0) { cat_sim_free(s); return -1; }
+    /* the wave: a sea of one component (sea_state.c), its phase theta = st.phase at time */
+    if (cat_regular_component(s->st.ks.wave_amplitude, s->st.ks.wave_frequency, &s->sea) != 0) {
+        cat_fail(err, "out of memory");
+        return -1;
+    }
+    s->st.phase = s->sea.phase[0];
+    if (cat_sim_sea_problem(&s->sea, err) || sim_hull(s, db, err) != 0
+        || sim_prepare(s, err) != 0) {
+        cat_sim_free(s);
+        return -1;
+    }
     if (s->st.start_from_linear) init_from_linear(s);
     return 0;
 }
@@ -171,42 +192,44 @@ int cat_sim_set_state(CatSimulator *s, const CatDatabase *db, const CatSimState 
                   || (st->viscous_damping && st->ks.wave_amplitude != s->st.ks.wave_amplitude);
     CatSimState old = s->st;
     s->st = *st;
-    if (new_hull && sim_hull(s, db, err) != 0) { s->st = old; return -1; }
+    cat_waves_set_regular(&s->sea, st->ks.wave_amplitude, st->ks.wave_frequency);
+    if (new_hull && sim_hull(s, db, err) != 0) { s->st = old; goto restore_sea; }
     if (new_tab) {
-        if (sim_prepare(s, err) != 0) { s->st = old; return -1; }
+        if (sim_prepare(s, err) != 0) { s->st = old; goto restore_sea; }
     } else {
         s->ramp_end = s->st.start_from_linear ? 0.0 : s->st.ks.ramp_duration;
     }
     return 0;
+restore_sea:
+    cat_waves_set_regular(&s->sea, s->st.ks.wave_amplitude, s->st.ks.wave_frequency);
+    return -1;
 }
 
-/* the frequency strategy's part of a speed change: the regular wave at the new speed */
+/* the frequency strategy's part of a speed or wave change: the regular wave's frequency at a
+ * new speed; the phase is a state (nothing to hold); the tables; a new amplitude: the viscous
+ * drag's Lorentz linearisation (linear mode) depends on it */
 static int speed_check(void *ctx, double U, char *err) {
     CatSimulator *s = ctx;
-    return cat_check_frequency_and_speed(&s->hull, s->st.ks.wave_frequency, U, err);
+    return cat_check_frequency_and_speed(&s->hull, s->sea.frequency[0], U, err);
 }
 
-static int speed_prepare(void *ctx, char *err) { return sim_prepare(ctx, err); }
+static int parameters_prepare(void *ctx, char *err) { return sim_prepare(ctx, err); }
 
-static const CatSpeedStrategy FREQUENCY_SPEED = {speed_check, NULL, speed_prepare};
+static void amplitude_set(void *ctx, int changed) {
+    CatSimulator *s = ctx;
+    if (changed && s->visc_linear) cat_viscous_prepare(s);
+}
+
+static const CatParameterStrategy FREQUENCY_PARAMETERS = {speed_check, NULL, parameters_prepare,
+                                                          amplitude_set};
 
 int cat_sim_set_forward_speed(CatSimulator *s, double U, char *err) {
-    return cat_set_forward_speed(&FREQUENCY_SPEED, s, &s->hull, &s->st.ks, U, err);
+    return cat_set_forward_speed(&FREQUENCY_PARAMETERS, s, &s->hull, &s->st.ks, U, err);
 }
 
 int cat_sim_set_wave(CatSimulator *s, double amplitude, double frequency, char *err) {
-    if (amplitude != s->st.ks.wave_amplitude) {
-        s->st.ks.wave_amplitude = amplitude;
-        if (s->visc_linear) cat_viscous_prepare(s);     /* Lorentz depends on zeta0 */
-    }
-    if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.ks.forward_speed, err) != 0)
-        return -1;
-    if (frequency != s->st.ks.wave_frequency) {
-        double old = s->st.ks.wave_frequency;
-        s->st.ks.wave_frequency = frequency;
-        if (sim_prepare(s, err) != 0) { s->st.ks.wave_frequency = old; return -1; }
-    }
-    return 0;
+    return cat_set_wave(&FREQUENCY_PARAMETERS, s, &s->hull, &s->st.ks, &s->sea, 1, amplitude,
+                        frequency, err);
 }
 
 static double sim_ramp(const CatSimulator *s, double t) {         /* R(t) of eq. (27) */
@@ -223,8 +246,8 @@ static int rhs(CatSimulator *s, double t, double theta, const double *y, double 
     double A33_0, A35_0, A55_0;
     /* a non-finite stage (a diverging step) is not refused here: cat_lookup sends a NaN draught
      * to the bottom row and physical_range.c reports the sub-step's end, as in Python */
-    if (t >= s->ramp_end) zr = s->st.ks.wave_amplitude;
-    else zr = s->st.ks.wave_amplitude * sim_ramp(s, t);
+    if (t >= s->ramp_end) zr = s->sea.amplitude[0];
+    else zr = s->sea.amplitude[0] * sim_ramp(s, t);
     a = zr * cos(theta);
     b = zr * sin(theta);
     if (s->st.mode == CAT_LINEAR) {
@@ -285,42 +308,62 @@ static int rhs(CatSimulator *s, double t, double theta, const double *y, double 
         f->rad3 = -((m[0] - M) * acc[0] + m[1] * acc[1] + B33 * v3 + B35 * v5) + k3;
         f->rad5 = -(m[2] * acc[0] + (m[3] - I55) * acc[1] + B53 * v3 + B55 * v5) + k5;
         f->ncl = floor(ncl + 0.5); f->ncs = floor(ncs + 0.5);
-        f->ramp = s->st.ks.wave_amplitude > 0 ? zr / s->st.ks.wave_amplitude : sim_ramp(s, t);
+        f->ramp = s->sea.amplitude[0] > 0 ? zr / s->sea.amplitude[0] : sim_ramp(s, t);
     }
     return 0;
 }
 
 /* ---------------------------------------------------------------- the kernel's strategy */
+/* the wave's phase at t inside the step from ks.time (the sea's theta, t_ref = ks.time) */
+static double phase_at(const CatSimulator *s, double t) {
+    double th;
+    cat_waves_theta(1, &s->omega_e, s->st.ks.time, &s->st.phase, t, &th);
+    return th;
+}
+
+/* and at the step's end, dt after ks.time (the phase the commit keeps) */
+static double phase_after(const CatSimulator *s, double dt) {
+    double th;
+    cat_waves_theta(1, &s->omega_e, 0.0, &s->st.phase, dt, &th);
+    return th;
+}
+
+/* the time vector cs = R a (cos theta, sin theta) of the one component at t, phase th */
+static void time_vector(const CatSimulator *s, double t, double th, double cs[2]) {
+    double zr = s->sea.amplitude[0] * sim_ramp(s, t);
+    cs[0] = zr * cos(th);
+    cs[1] = zr * sin(th);
+}
+
 static int stage(void *ctx, int k, int i, double h, double t, const double y[4], double acc[2],
                  char *err) {
     CatSimulator *s = ctx;
-    double we = s->omega_e, th = s->st.phase + we * (i * h);     /* the sub-step's phase */
-    if (k > 0) th += we * (k == 3 ? h : 0.5 * h);
-    return rhs(s, t, th, y, acc, NULL, err);
+    return rhs(s, t, phase_at(s, t), y, acc, NULL, err);
 }
 
-/* ValidityMonitor._wave_terms: the regular wave */
+/* ValidityMonitor._wave_terms: the regular wave at the stations (the sea's elevation) */
 static void validity_wave(void *ctx, double t, double dt, CatValidityWave *w,
                           char steep[CAT_VALIDITY_MSGLEN]) {
     CatSimulator *s = ctx;
-    double amp = s->st.ks.wave_amplitude;
+    double cs[2];
+    int i;
+    time_vector(s, t, phase_after(s, dt), cs);
+    cs[1] = -cs[1];     /* the tables' sin(k x): -sin(k x) cs_1 = sin(k x) (-cs_1) to the bit */
+    for (i = 0; i < s->hull.n_x; i++)
+        s->zeta[i] = cat_waves_elevation_rows(1, s->tab.c + i, s->tab.s + i, cs);
     w->hull = &s->hull;
-    w->zr = amp * sim_ramp(s, t);
-    w->zeta = NULL;
-    w->phase = s->st.phase + s->omega_e * dt;
-    w->k = s->k;
+    w->zr = s->sea.amplitude[0] * sim_ramp(s, t);
+    w->zeta = s->zeta;
     w->encounter_period = s->encounter_period;
     w->linear = s->st.mode == CAT_LINEAR;
-    w->steepness = NULL;
-    if (2.0 * amp * s->k / (2.0 * M_PI) > BREAKING_STEEPNESS) {          /* H / lambda */
-        cat_steepness_message(2.0 * amp, 2.0 * M_PI / s->k, 0, steep, CAT_VALIDITY_MSGLEN);
-        w->steepness = steep;
-    }
+    cat_waves_steepness(&s->sea, CAT_SEA_REGULAR, s->k, 0.0, s->hull.db->g, steep,
+                        CAT_VALIDITY_MSGLEN);
+    w->steepness = steep[0] ? steep : NULL;
 }
 
 static void commit(void *ctx, double dt) {
     CatSimulator *s = ctx;
-    s->st.phase = s->st.phase + s->omega_e * dt;
+    s->st.phase = phase_after(s, dt);
 }
 
 static const CatStrategy FREQUENCY = {NULL, stage, NULL, NULL, validity_wave, commit, 0};
@@ -329,21 +372,21 @@ static const CatStrategy FREQUENCY = {NULL, stage, NULL, NULL, validity_wave, co
 int cat_sim_step(CatSimulator *s, double dt, char *err) {
     const CatStep p = {&s->hull, 0, NULL, s->st.ks.ext3, s->st.ks.ext5, s->st.ks.forward_speed,
                        s->st.max_step_fraction, s->st.max_step_fraction * s->encounter_period,
-                       s->st.ks.wave_amplitude, s->st.validity, s->st.ks.validity_active,
+                       s->sea.amplitude[0], s->st.validity, s->st.ks.validity_active,
                        s->st.ks.validity_last, s->validity_messages, &s->n_validity_messages};
     return cat_step(&FREQUENCY, s, &p, s->st.ks.y, &s->st.ks.time, dt, err);
 }
 
 /* named outputs at the current state (Simulator.outputs) */
 int cat_sim_outputs(CatSimulator *s, double o[N_OUTPUTS], char *err) {
-    double acc[2], zr;
+    double acc[2], cs[2];
     CatForces f;
     CatWaveOutputs w;
     if (rhs(s, s->st.ks.time, s->st.phase, s->st.ks.y, acc, &f, err)) return -1;
-    zr = s->st.ks.wave_amplitude * sim_ramp(s, s->st.ks.time);
-    w.zeta_cg = zr * cos(s->st.phase);
-    w.zeta_bow = zr * cos(s->st.phase + s->k * s->hull.x_bow);
-    w.zeta_point = zr * cos(s->st.phase + s->k * s->st.point_x);
+    time_vector(s, s->st.ks.time, s->st.phase, cs);
+    w.zeta_cg = cat_waves_elevation(1, &s->k, cs, 0.0);
+    w.zeta_bow = cat_waves_elevation(1, &s->k, cs, s->hull.x_bow);
+    w.zeta_point = cat_waves_elevation(1, &s->k, cs, s->st.point_x);
     w.omega_e = s->omega_e;
     w.k = s->k;
     w.dropped = 0.0;                     /* one regular wave: nothing dropped */
@@ -356,9 +399,10 @@ int cat_sim_outputs(CatSimulator *s, double o[N_OUTPUTS], char *err) {
  * CAT_NSV]; linear mode: at rest, where the linear model's coefficients are) and the wave's
  * a = R zeta0 cos(theta), b = R zeta0 sin(theta) that multiply the exciting-force values */
 void cat_sim_station_values(CatSimulator *s, double *station, double *a, double *b) {
-    double zr = s->st.ks.wave_amplitude * sim_ramp(s, s->st.ks.time), yl[NY];
-    *a = zr * cos(s->st.phase);
-    *b = zr * sin(s->st.phase);
+    double cs[2], yl[NY];
+    time_vector(s, s->st.ks.time, s->st.phase, cs);
+    *a = cs[0];
+    *b = cs[1];
     if (s->st.mode == CAT_LINEAR)
         cat_lookup_stations(&s->hull, &s->tab, 0.0, 0.0, 0.0, 0.0, yl, station);
     else
@@ -391,7 +435,7 @@ int cat_sim_station_forces(CatSimulator *s, const double *accelerations, CatStat
     double U = s->st.ks.forward_speed, w = s->omega_e, w2 = w * w, k = s->k, th = s->st.phase;
     double rgn = db->rho * db->g * db->n_hulls, zg = db->vcg, zr, A[7], c3 = 0.0, c5 = 0.0;
     double cth, sth;
-    double dscale = h->excitation_form == CAT_EXC_WAVE_FREQUENCY ? s->st.ks.wave_frequency / w
+    double dscale = h->excitation_form == CAT_EXC_WAVE_FREQUENCY ? s->sea.frequency[0] / w
                                                                  : 1.0;
     CatForces d;
     if (f->n_x != nx) {
@@ -411,7 +455,7 @@ int cat_sim_station_forces(CatSimulator *s, const double *accelerations, CatStat
     f->a5 = acc[1];
     sv = s->out_station;     /* QNL: filled by the outputs' lookup, or by the one below */
     s0 = s->rest_station;                              /* at rest (sim_prepare) */
-    zr = s->st.ks.wave_amplitude * sim_ramp(s, s->st.ks.time);
+    zr = s->sea.amplitude[0] * sim_ramp(s, s->st.ks.time);
     a = zr * cos(th);
     b = zr * sin(th);
     cth = cos(th);

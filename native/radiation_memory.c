@@ -355,8 +355,9 @@ fail:
 }
 
 /* ------------------------------------------------------------------ parameters */
-/* the memory strategy's part of a speed change: the phases held (the encounter frequencies
- * change), the excitation tables of the new speed */
+/* the memory strategy's part of a speed or wave change: the phases held (the encounter
+ * frequencies change), the excitation tables; a new amplitude: the amplitude vectors, the
+ * speed terms, the steepness, the time vectors' cache */
 static void speed_hold_phases(void *ctx) {
     CatSea *s = ctx;
     cat_sea_theta(s, s->st.ks.time, s->theta_ref);        /* phases continuous */
@@ -365,10 +366,21 @@ static void speed_hold_phases(void *ctx) {
 
 static int speed_prepare(void *ctx, char *err) { return prepare_speed(ctx, err); }
 
-static const CatSpeedStrategy MEMORY_SPEED = {NULL, speed_hold_phases, speed_prepare};
+static void amplitude_set(void *ctx, int changed) {
+    CatSea *s = ctx;
+    int j;
+    (void)changed;
+    s->cs_valid = 0;
+    for (j = 0; j < 2 * s->sea.n; j++) s->amp2[j] = s->st.ks.wave_amplitude;
+    cat_sea_speed_terms(s);
+    cat_sea_steepness(s);
+}
+
+static const CatParameterStrategy MEMORY_PARAMETERS = {NULL, speed_hold_phases, speed_prepare,
+                                                  amplitude_set};
 
 int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
-    return cat_set_forward_speed(&MEMORY_SPEED, s, &s->hull, &s->st.ks, U, err);
+    return cat_set_forward_speed(&MEMORY_PARAMETERS, s, &s->hull, &s->st.ks, U, err);
 }
 
 /* memory_speed.static_pitch_stiffness: C55 - U^2 (w - e x) @ c, c = a(0) of the fit (a_inf -
@@ -414,25 +426,8 @@ int cat_sea_static_problem(const CatSea *s, char *msg, size_t n) {
 }
 
 int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
-    int n = s->sea.n, j;
-    if (s->p.sea_state != CAT_SEA_REGULAR) return 0;
-    s->cs_valid = 0;
-    s->st.ks.wave_amplitude = amplitude;
-    for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
-    for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
-    cat_sea_speed_terms(s);
-    cat_sea_steepness(s);
-    if (frequency != s->st.ks.wave_frequency) {
-        if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.ks.forward_speed, err))
-            return -1;
-        cat_sea_theta(s, s->st.ks.time, s->theta_ref);
-        cat_sea_phase_reference(s, s->st.ks.time, s->theta_ref);
-        s->st.ks.wave_frequency = frequency;
-        for (j = 0; j < n; j++) s->sea.frequency[j] = frequency;
-        s->sea.peak_frequency = frequency;
-        if (prepare_speed(s, err) != 0) return -1;
-    }
-    return 0;
+    return cat_set_wave(&MEMORY_PARAMETERS, s, &s->hull, &s->st.ks, &s->sea,
+                        s->p.sea_state == CAT_SEA_REGULAR, amplitude, frequency, err);
 }
 
 /* ------------------------------------------------------------------ dynamics */

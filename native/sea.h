@@ -22,13 +22,7 @@ enum { CAT_SEA_REGULAR = 0, CAT_SEA_JONSWAP, CAT_SEA_PIERSON_MOSKOWITZ, CAT_SEA_
 #define CAT_WHOLE_SPECTRUM_HI 40.0
 #define CAT_MAX_OUTSIDE_COMPONENTS 5000     /* sea_state.MAX_OUTSIDE_COMPONENTS */
 
-/* WaveComponents */
-typedef struct {
-    int n;
-    double *frequency, *amplitude, *phase;    /* omega0 [rad/s], a [m], phi [rad] */
-    double dropped_energy_fraction, peak_frequency;
-} CatWaves;
-
+/* WaveComponents (CatWaves: model.h) and what both radiation strategies take from them */
 void cat_waves_free(CatWaves *w);
 /* make_sea: a spectrum's n components over the database range (lo, hi) and, with whole, the
  * energy outside it as components after them (the whole spectrum, WHOLE_SPECTRUM); a table's
@@ -41,6 +35,20 @@ int cat_table_components(const char *path, double lo, double hi, CatWaves *w, ch
 int cat_array_components(const double *frequency, const double *amplitude, const double *phase,
                          int n, double lo, double hi, CatWaves *w, char *err);
 int cat_regular_component(double amplitude, double frequency, CatWaves *w);
+/* a regular wave's new amplitude and frequency (SeaSimulator.set_wave: every component, the
+ * peak) */
+void cat_waves_set_regular(CatWaves *w, double amplitude, double frequency);
+/* the phases theta_j(t) = omega_e,j (t - t_ref) + theta_ref_j of n components (_theta) */
+void cat_waves_theta(int n, const double *we, double t_ref, const double *theta_ref, double t,
+                     double *out);
+/* the elevation at x of n components (wave_elevation): sum_j cos(k_j x) cs_j - sin(k_j x)
+ * cs_{n+j} = sum_j R a_j cos(theta_j + k_j x), cs = R a (cos theta, sin theta) the time vector */
+double cat_waves_elevation(int n, const double *k, const double *cs, double x);
+/* the steepness message of the sea ("" if none; validity.c): a regular wave H/lambda > 1/7
+ * (H = 2 a, lambda = 2 pi / k0), a sea state Hs/lambda_p > 1/15 (a table: Hs of its
+ * components, else hs) */
+void cat_waves_steepness(const CatWaves *w, int sea_state, double k0, double hs, double g,
+                         char *msg, size_t n);
 
 /* SeaSimulator parameters (its keyword arguments) */
 typedef struct {
@@ -181,6 +189,12 @@ static inline double cat_dot(const double *a, const double *b, int n) {
     }
     for (; i < n; i++) r0 += a[i] * b[i];
     return (r0 + r1) + (r2 + r3);
+}
+/* the elevation of n components at a point whose rows Ec = cos(k_j x), Es = -sin(k_j x) are
+ * tabulated: cat_waves_elevation with the tables (the stations of the validity checks) */
+static inline double cat_waves_elevation_rows(int n, const double *Ec, const double *Es,
+                                              const double *cs) {
+    return cat_dot(Ec, cs, n) + cat_dot(Es, cs + n, n);
 }
 /* np.interp(d, levels, arange(n)) -> level j, fraction t (SeaSimulator._level_index) */
 void cat_sea_level_index(const CatSea *s, double d, int *j, double *t);

@@ -87,27 +87,8 @@ static void component_values(const CatSea *s, int i, int c, int j, double v[NWC]
  * H/lambda > 1/7, an irregular sea Hs/lambda_p = 2 pi Hs/(g Tp^2) > 1/15 (Hs = 4 sqrt(m0) for a
  * table) */
 void cat_sea_steepness(CatSea *s) {
-    const CatWaves *sea = &s->sea;
-    double g = s->db->g, hs, lam;
-    s->steepness[0] = 0;
-    if (s->p.sea_state == CAT_SEA_REGULAR) {
-        double H = 2.0 * s->st.ks.wave_amplitude, lw = 2.0 * M_PI / s->k[0];
-        if (H / lw > BREAKING_STEEPNESS)
-            cat_steepness_message(H, lw, 0, s->steepness, sizeof s->steepness);
-        return;
-    }
-    if (s->p.sea_state == CAT_SEA_TABLE) {
-        double m0 = 0.0;
-        int j;
-        for (j = 0; j < sea->n; j++) m0 += sea->amplitude[j] * sea->amplitude[j];
-        hs = 4.0 * sqrt(m0 / 2.0);
-    } else {
-        hs = s->p.significant_wave_height;
-    }
-    lam = sea->peak_frequency > 0 ? 2.0 * M_PI * g / (sea->peak_frequency * sea->peak_frequency)
-                                  : 0.0;
-    if (lam > 0 && hs / lam > SEA_STATE_STEEPNESS)
-        cat_steepness_message(hs, lam, 1, s->steepness, sizeof s->steepness);
+    cat_waves_steepness(&s->sea, s->p.sea_state, s->k[0], s->p.significant_wave_height,
+                        s->db->g, s->steepness, sizeof s->steepness);
 }
 
 /* SeaSimulator._prepare_speed: encounter frequencies, excitation tables (excitation_tables),
@@ -240,8 +221,7 @@ void cat_sea_phase_reference(CatSea *s, double t_ref, const double *theta_ref) {
 }
 
 void cat_sea_theta(const CatSea *s, double t, double *out) {      /* _theta */
-    int j;
-    for (j = 0; j < s->sea.n; j++) out[j] = s->we[j] * (t - s->st.t_ref) + s->theta_ref[j];
+    cat_waves_theta(s->sea.n, s->we, s->st.t_ref, s->theta_ref, t, out);
 }
 
 /* ------------------------------------------------------------------ time vectors, forces */
@@ -479,13 +459,7 @@ void cat_sea_station_densities(CatSea *s, double t, double y3, double y5, double
 
 /* ------------------------------------------------------------------ outputs */
 double cat_sea_elevation(CatSea *s, double xp) {       /* wave_elevation (cs of time_vectors) */
-    int n = s->sea.n, j;
-    double z = 0.0;
-    for (j = 0; j < n; j++) {
-        double kx = xp * s->k[j];
-        z += cos(kx) * s->cs[j] + -sin(kx) * s->cs[n + j];
-    }
-    return z;
+    return cat_waves_elevation(s->sea.n, s->k, s->cs, xp);
 }
 
 /* SeaSimulator.validity_wave(t): zeta at the stations (the summed, ramped components), its
@@ -502,15 +476,14 @@ void cat_sea_validity_wave(void *ctx, double t, double dt, CatValidityWave *w,
     w->zr = 0.0;
     for (i = 0; i < nx; i++) {        /* (d_rest + zeta) - d_rest as _time_terms gives it */
         double z = cached ? s->sta_ab[9 * (size_t)i]
-                          : cat_dot(s->Ec + (size_t)i * n, s->cs, n)
-                            + cat_dot(s->Es + (size_t)i * n, s->cs + n, n);
+                          : cat_waves_elevation_rows(n, s->Ec + (size_t)i * n,
+                                                     s->Es + (size_t)i * n, s->cs);
         s->zeta[i] = (s->hull.d_rest[i] + z) - s->hull.d_rest[i];
         if (fabs(s->zeta[i]) > w->zr) w->zr = fabs(s->zeta[i]);
     }
     w->hull = &s->hull;
     w->zeta = s->zeta;
     w->linear = s->p.mode == CAT_LINEAR;
-    w->phase = w->k = 0.0;
     w->steepness = s->steepness[0] ? s->steepness : NULL;
     w->encounter_period = 2.0 * M_PI / s->peak_we;
 }

@@ -279,6 +279,51 @@ int cat_regular_component(double amplitude, double frequency, CatWaves *w) {
     return 0;
 }
 
+void cat_waves_set_regular(CatWaves *w, double amplitude, double frequency) {
+    int j;
+    for (j = 0; j < w->n; j++) {
+        w->amplitude[j] = amplitude;
+        w->frequency[j] = frequency;
+    }
+    w->peak_frequency = frequency;
+}
+
+void cat_waves_theta(int n, const double *we, double t_ref, const double *theta_ref, double t,
+                     double *out) {
+    int j;
+    for (j = 0; j < n; j++) out[j] = we[j] * (t - t_ref) + theta_ref[j];
+}
+
+double cat_waves_elevation(int n, const double *k, const double *cs, double x) {
+    int j;
+    double z = 0.0;
+    for (j = 0; j < n; j++) {
+        double kx = x * k[j];
+        z += cos(kx) * cs[j] + -sin(kx) * cs[n + j];
+    }
+    return z;
+}
+
+void cat_waves_steepness(const CatWaves *w, int sea_state, double k0, double hs, double g,
+                         char *msg, size_t n) {
+    double lam;
+    msg[0] = 0;
+    if (sea_state == CAT_SEA_REGULAR) {
+        double H = 2.0 * w->amplitude[0], lw = 2.0 * M_PI / k0;
+        if (H / lw > BREAKING_STEEPNESS) cat_steepness_message(H, lw, 0, msg, n);
+        return;
+    }
+    if (sea_state == CAT_SEA_TABLE) {
+        double m0 = 0.0;
+        int j;
+        for (j = 0; j < w->n; j++) m0 += w->amplitude[j] * w->amplitude[j];
+        hs = 4.0 * sqrt(m0 / 2.0);
+    }
+    lam = w->peak_frequency > 0 ? 2.0 * M_PI * g / (w->peak_frequency * w->peak_frequency)
+                                : 0.0;
+    if (lam > 0 && hs / lam > SEA_STATE_STEEPNESS) cat_steepness_message(hs, lam, 1, msg, n);
+}
+
 /* the checks and the copy of table components (one place for the file's and the arrays'):
  * element i is (f[i*stride], a[i*stride], ph[i*stride]); `what` starts the messages, `item`
  * names an element in the listing of those outside the range ("line" of a file, 1-based) */

@@ -1,5 +1,6 @@
 /* The one time-domain kernel (simulator.h): ramp, equations of motion, RK4 step, outputs. */
 #include "simulator.h"
+#include "sea.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -118,7 +119,7 @@ int cat_step(const CatStrategy *S, void *ctx, const CatStep *p, double y[4], dou
     return 0;
 }
 
-int cat_set_forward_speed(const CatSpeedStrategy *S, void *ctx, const CatHull *hull,
+int cat_set_forward_speed(const CatParameterStrategy *S, void *ctx, const CatHull *hull,
                           CatKernelState *ks, double U, char *err) {
     double uhi, old = ks->forward_speed;
     char r[40];
@@ -135,12 +136,36 @@ int cat_set_forward_speed(const CatSpeedStrategy *S, void *ctx, const CatHull *h
                  uhi);
         return -1;
     }
-    if (S->check && S->check(ctx, U, err)) return -1;
+    if (S->speed_check && S->speed_check(ctx, U, err)) return -1;
     if (S->hold_phases) S->hold_phases(ctx);
     ks->forward_speed = U;
     if (S->prepare(ctx, err) != 0) {         /* rolled back: the old speed's tables */
         char e2[CAT_ERRLEN];
         ks->forward_speed = old;
+        S->prepare(ctx, e2);
+        return -1;
+    }
+    return 0;
+}
+
+int cat_set_wave(const CatParameterStrategy *S, void *ctx, const CatHull *hull,
+                 CatKernelState *ks, CatWaves *sea, int regular, double amplitude,
+                 double frequency, char *err) {
+    double old = ks->wave_frequency;
+    int changed = amplitude != ks->wave_amplitude;
+    if (!regular) return 0;
+    ks->wave_amplitude = amplitude;
+    cat_waves_set_regular(sea, amplitude, old);
+    if (S->amplitude_set) S->amplitude_set(ctx, changed);
+    if (frequency == old) return 0;
+    if (cat_check_frequency_and_speed(hull, frequency, ks->forward_speed, err)) return -1;
+    if (S->hold_phases) S->hold_phases(ctx);
+    ks->wave_frequency = frequency;
+    cat_waves_set_regular(sea, amplitude, frequency);
+    if (S->prepare(ctx, err) != 0) {         /* rolled back: the old frequency's tables */
+        char e2[CAT_ERRLEN];
+        ks->wave_frequency = old;
+        cat_waves_set_regular(sea, amplitude, old);
         S->prepare(ctx, e2);
         return -1;
     }

@@ -96,24 +96,36 @@ typedef struct {
     int *n_validity_messages;
 } CatStep;
 
-/* a radiation strategy's part of a speed change (cat_set_forward_speed) */
+/* a radiation strategy's part of a change of the host's parameters: the forward speed
+ * (cat_set_forward_speed) and the regular wave (cat_set_wave) */
 typedef struct {
     /* what the strategy refuses beyond the shared speed range (e.g. the regular wave's
      * frequency at the new speed): 0, or -1 with the message (NULL: nothing) */
-    int (*check)(void *ctx, double U, char *err);
+    int (*speed_check)(void *ctx, double U, char *err);
     /* hold the wave phases continuous at the current time (NULL: the phase is a state) */
     void (*hold_phases)(void *ctx);
-    /* prepare the tables at the speed of the kernel state: 0, or -1 with the message */
+    /* prepare the tables at the speed and wave of the kernel state: 0, or -1 with the message */
     int (*prepare)(void *ctx, char *err);
-} CatSpeedStrategy;
+    /* the strategy's part of a wave amplitude set (changed: it differs from the old one) */
+    void (*amplitude_set)(void *ctx, int changed);
+} CatParameterStrategy;
 
 /* Simulator.set_forward_speed (fmu_src/simulator_base.py), written once for both strategies:
  * U finite, equal to the current speed a no-op, inside [0, U_max (1 + 1e-9)] of the database
  * (Froude number 0 to max_froude_number), the strategy's check, the phases held, the tables
  * prepared at U; a refused speed leaves ks->forward_speed and the tables as they were (0, or -1
  * with the message) */
-int cat_set_forward_speed(const CatSpeedStrategy *S, void *ctx, const CatHull *hull,
+int cat_set_forward_speed(const CatParameterStrategy *S, void *ctx, const CatHull *hull,
                           CatKernelState *ks, double U, char *err);
+
+/* Simulator.set_wave for both strategies: the regular wave's amplitude and frequency (nothing
+ * for an irregular sea, regular = 0) into the kernel state and the sea (sea_state.c); a new
+ * frequency checked at the current speed (cat_check_frequency_and_speed), the phases held, the
+ * tables prepared; a refused frequency leaves the old one and its tables (0, or -1 with the
+ * message; the amplitude is set either way) */
+int cat_set_wave(const CatParameterStrategy *S, void *ctx, const CatHull *hull,
+                 CatKernelState *ks, CatWaves *sea, int regular, double amplitude,
+                 double frequency, char *err);
 
 /* the kernel's part of a stored state (CatKernelState) checked as values a host set: its layout
  * this build's, every value finite, time, speed, ramp and count not negative, the validity

@@ -33,7 +33,7 @@ static double largest_draught(const CatValidityWave *w, double heave, double pit
     if (!(d_max >= limit)) return d_max;
     for (i = 0; i < h->n_x; i++) {
         double x = h->x[i], motion = heave - x * pitch;
-        double zeta = w->zeta ? w->zeta[i] : w->zr * cos(w->phase + w->k * x);
+        double zeta = w->zeta[i];
         double d = (h->d_rest[i] + zeta) - motion;                          /* eq. (3) */
         double calm = h->d_rest[i] - motion;
         if (i == 0 || d > d_max) d_max = d;

@@ -22,8 +22,7 @@
 typedef struct {
     const CatHull *hull;
     double zr;                  /* an upper bound of |zeta| at every station */
-    const double *zeta;         /* zeta at the stations, or NULL: zr cos(phase + k x) */
-    double phase, k;
+    const double *zeta;         /* zeta at the stations (sea.h cat_waves_elevation) */
     const char *steepness;      /* NULL, or the steepness message (cat_steepness_message) */
     double encounter_period;    /* an episode ends when it has not held for this long */
     int linear;                 /* mode = linear: coefficients at the at-rest draught (the

@@ -140,14 +140,14 @@ void cat_viscous_prepare(CatSimulator *s) {
     if (!s->st.viscous_damping) return;
     cat_viscous_stations(h, s->st.viscous_damping_factor, s->visc_c, s->visc_cw);
     for (i = 0; i < n; i++) {          /* wave_velocity_rows: visc_cw held the centroid depth */
-        double x = h->x[i], decay = s->st.ks.wave_frequency * exp(-k * s->visc_cw[i]);
+        double x = h->x[i], decay = s->sea.frequency[0] * exp(-k * s->visc_cw[i]);
         s->visc_cw[i] = -decay * sin(k * x);
         s->visc_sw[i] = -decay * cos(k * x);
     }
     if (s->st.mode == CAT_LINEAR) {      /* Lorentz at the wave amplitude */
         double B[4], C[4], Fr[2], Fi[2];
         int j;
-        lorentz(s, s->st.ks.wave_amplitude, s->visc_beq);
+        lorentz(s, s->sea.amplitude[0], s->visc_beq);
         linear_terms(s, s->visc_beq, B, C, Fr, Fi);
         for (j = 0; j < 4; j++) { s->visc_B[j] = B[j]; s->visc_C[j] = C[j]; }
         for (j = 0; j < 2; j++) { s->visc_Fr[j] = Fr[j]; s->visc_Fi[j] = Fi[j]; }

@@ -1583,6 +1583,88 @@ def test_sea_kernel_divergence_names_memory_speed_terms_as_python(database, work
            "'convected' has no static pitch divergence" in c_msg
 
 
+_ONE_SEA_DRIVER = r"""
+#include <stdio.h>
+#include <stdlib.h>
+#include "model.h"
+#include "sea.h"
+/* argv: resource, wave_components; prints the frequency strategy's verdict on a JONSWAP sea of
+ * that many components and on the regular wave of the same functions (sea_state.c), then the
+ * frequency strategy's first steps on that regular wave */
+int main(int argc, char **argv) {
+    CatDatabase db;
+    CatWaves sea, one;
+    CatSimulator sim;
+    CatSimState p = {0};
+    char err[CAT_ERRLEN];
+    double lo, hi, out[N_OUTPUTS];
+    int k;
+    if (argc < 3 || cat_database_load(&db, argv[1], err)) { printf("ERROR %s\n", err); return 1; }
+    cat_wave_frequency_range(&db, 0.0, &lo, &hi);
+    if (cat_spectrum_components(0.06, 1.4, 3.3, atoi(argv[2]), 5, lo, hi, 0, &sea, err)) {
+        printf("ERROR %s\n", err);
+        return 1;
+    }
+    printf("%d %s\n", cat_sim_sea_problem(&sea, err), err);
+    cat_regular_component(0.03, 5.0, &one);
+    err[0] = 0;
+    printf("%d %s\n", cat_sim_sea_problem(&one, err), err);
+    p.ks.wave_amplitude = 0.03; p.ks.wave_frequency = 5.0; p.ramp_periods = 2.0;
+    p.max_step_fraction = 0.02; p.mode = CAT_QUASI_NONLINEAR; p.validity = CAT_VALIDITY_IGNORE;
+    if (cat_sim_init(&sim, &db, &p, err)) { printf("ERROR %s\n", err); return 1; }
+    for (k = 0; k < 50; k++) {
+        if (cat_sim_step(&sim, 0.01, err) || cat_sim_outputs(&sim, out, err)) {
+            printf("ERROR %s\n", err);
+            return 1;
+        }
+        printf("%.17g %.17g %.17g\n", out[O_TIME], out[O_WAVE_ELEVATION_CG], out[O_HEAVE]);
+    }
+    cat_sim_free(&sim); cat_waves_free(&sea); cat_waves_free(&one); cat_database_free(&db);
+    return 0;
+}
+"""
+
+
+def test_frequency_strategy_takes_one_component_of_the_sea(database, work):
+    """The C frequency strategy takes its wave from the sea of sea_state.c (issue 19: the
+    regular wave is a one-component sea): a JONSWAP sea of 40 components made by the memory
+    strategy's functions is refused with the reason of the Python configuration_problem
+    (irregular seas need radiation_model = 'memory'), the one regular component accepted, and
+    the wave it then runs on is zeta0 R(t) cos(omega_e t) at x = 0 with the Python
+    Simulator's heave (the kernel alone, no FMI layer)."""
+    from fmu_src.database import load_database  # noqa: PLC0415
+    from fmu_src.model import Simulator  # noqa: PLC0415
+    from fmu_src.simulator import configuration_problem  # noqa: PLC0415
+    db = load_database(database)
+    res = work / "one_sea_db.bin"
+    native.write_database_resource(db, res)
+    src = work / "one_sea_driver.c"
+    src.write_text(_ONE_SEA_DRIVER)
+    exe = work / "one_sea_driver"
+    subprocess.run(["gcc", "-std=c99", "-O2", "-I", str(ROOT / "native"), str(src)]
+                   + [str(ROOT / "native" / f) for f in native.KERNEL_SOURCES]
+                   + ["-o", str(exe), "-lm"], check=True)
+    lines = subprocess.run([str(exe), str(res), "40"], capture_output=True, text=True,
+                           check=True).stdout.splitlines()
+    reason = configuration_problem("frequency", "jonswap")
+    assert lines[0].startswith("1 radiation_model = 'frequency' takes one regular wave, not a "
+                               "sea of 40 components")
+    assert reason.split(": ", 1)[1] in lines[0]      # the Python reason, word for word
+    assert lines[1] == "0 "
+    got = np.array([[float(v) for v in line.split()] for line in lines[2:]])
+    sim = Simulator(db, wave_amplitude=0.03, wave_frequency=5.0, forward_speed=0.0,
+                    ramp_periods=2.0, max_step_fraction=0.02, validity="ignore")
+    we, ramp = sim.omega_e, 2.0 * 2 * math.pi / sim.omega_e
+    t = got[:, 0]
+    r = np.where(t < ramp, 0.5 * (1 - np.cos(np.pi * t / ramp)), 1.0)
+    np.testing.assert_allclose(got[:, 1], 0.03 * r * np.cos(we * t), rtol=0, atol=1e-15)
+    heave = []
+    for _ in range(50):
+        sim.step(0.01)
+        heave.append(sim.outputs()["heave"])
+    assert np.max(np.abs(got[:, 2] - heave)) <= 1e-12 * np.max(np.abs(heave))
+
+
 def test_pcg64_stream_equals_numpy_default_rng(work):
     """random() of native/pcg64.c against numpy.random.default_rng(seed).random() for 200
     seeds up to 2^63 - 1 (one and two 32-bit entropy words), 2000 numbers each: bit-identical."""
