@@ -847,6 +847,54 @@ int cat_prepare(const CatHull *h, double w0, double U, CatTables *t, char *err) 
     return 0;
 }
 
+/* the hydrostatic part of the lookup (eqs. 21-23), written once for both strategies: at the
+ * calm-water draught of station i (us: its fractional fine-grid index before the clamp) the
+ * static rows' S, M1, S', M1' and the clamp flag, their weighted sums, and the integrands in
+ * o (CAT_SV_S..; o NULL: not kept) */
+typedef struct { double S_w, S_wx, M1_w, SP_w, SP_wx, M1P_w, M1P_wx, ncs; } StaticSums;
+
+static inline void static_station(const CatHull *h, const double *ws, int i, double us,
+                                  double top, StaticSums *q, double *o) {
+    int js;
+    double ts, vS, vM1, vSP, vM1P;
+    const double *rs;
+    us = us > top ? top : us;             /* clamp to the table; NaN -> 0: never outside */
+    if (!(us >= 0.0)) us = 0.0;
+    js = (int)us; ts = us - js;
+    rs = h->srow + ((size_t)i * h->n_fine + js) * NSR;
+    vS = rs[SR_S] + ts * rs[SR_DS];
+    vM1 = rs[SR_M1] + ts * rs[SR_DM1];
+    vSP = rs[SR_SP];
+    vM1P = rs[SR_M1P];
+    q->ncs += rs[SR_CL];
+    q->S_w += ws[0] * vS; q->S_wx += ws[1] * vS; q->M1_w += ws[0] * vM1;
+    q->SP_w += ws[0] * vSP; q->SP_wx += ws[1] * vSP; q->M1P_w += ws[0] * vM1P;
+    q->M1P_wx += ws[1] * vM1P;
+    if (o) { o[CAT_SV_S] = vS; o[CAT_SV_M1] = vM1; o[CAT_SV_SP] = vSP; o[CAT_SV_M1P] = vM1P; }
+}
+
+static void static_sums_into(const StaticSums *q, Integrals *I) {
+    I->S_w = q->S_w; I->S_wx = q->S_wx; I->M1_w = q->M1_w; I->SP_w = q->SP_w;
+    I->SP_wx = q->SP_wx; I->M1P_w = q->M1P_w; I->M1P_wx = q->M1P_wx;
+}
+
+void cat_hydrostatic_lookup(const CatHull *h, const CatTables *t, double heave, double pitch,
+                            double y[NY], double *station) {
+    const CatDatabase *db = h->db;
+    double top = (h->n_fine - 1) + 0.5;
+    StaticSums q = {0, 0, 0, 0, 0, 0, 0, 0};
+    Integrals I;
+    int i;
+    for (i = 0; i < h->n_x; i++) {
+        const double *ws = t->ws + i * NWS;
+        static_station(h, ws, i, ws[7] + ws[8] * heave + ws[9] * pitch, top, &q,
+                       station ? station + (size_t)i * CAT_NSV : NULL);
+    }
+    static_sums_into(&q, &I);
+    hydrostatic_force_terms(&I, db->rho, db->g, db->n_hulls, db->vcg, y);
+    y[Y_NCLAMP_STATIC] = q.ncs;
+}
+
 /* the per-stage sectional lookup (model.py lookup): coefficients of eqs. 6-13, exciting-force
  * amplitudes of eqs. 14-20 at the instantaneous draught of eq. (3), hydrostatic terms at the
  * calm-water draught; a = R zeta0 cos(theta), b = R zeta0 sin(theta) */
@@ -854,7 +902,8 @@ static inline void lookup(const CatHull *h, const CatTables *t, double heave, do
                           double a, double b, double y[NY], double *station) {
     const CatDatabase *db = h->db;
     int i, nx = h->n_x, nf = h->n_fine;
-    double top = (nf - 1) + 0.5, ncl = 0.0, ncs = 0.0, end[2][5];
+    double top = (nf - 1) + 0.5, ncl = 0.0, end[2][5];
+    StaticSums q = {0, 0, 0, 0, 0, 0, 0, 0};
     Integrals I;
     memset(&I, 0, sizeof I);
     /* the integrals of INTEGRAL_KEYS, accumulated in locals (registers) */
@@ -862,23 +911,19 @@ static inline void lookup(const CatHull *h, const CatTables *t, double heave, do
     double fkm_wc = 0, fkm_ws = 0;
     double fk_wc = 0, fk_ws = 0, fk_wxc = 0, fk_wxs = 0, fr_wc = 0, fr_ws = 0, fr_wxc = 0;
     double fr_wxs = 0, fi_wc = 0, fi_ws = 0, fi_wxc = 0, fi_wxs = 0;
-    double S_w = 0, S_wx = 0, M1_w = 0, SP_w = 0, SP_wx = 0, M1P_w = 0, M1P_wx = 0;
     for (i = 0; i < nx; i++) {
         const double *ws = t->ws + i * NWS;
         /* fractional fine-grid index of the calm-water and the instantaneous draught, eq. (3) */
         double us = ws[7] + ws[8] * heave + ws[9] * pitch;
         double uw = us + ws[10] * a + ws[11] * b;
-        int jw, js;
-        double tw, ts, va, vb, vfk, vfkm, vfr, vfi, vS, vM1, vSP, vM1P;
-        const double *rw, *rs;
+        int jw;
+        double tw, va, vb, vfk, vfkm, vfr, vfi;
+        double *o = station ? station + (size_t)i * CAT_NSV : NULL;
+        const double *rw;
         uw = uw > top ? top : uw;             /* clamp to the table; NaN -> 0: never outside */
-        us = us > top ? top : us;
         if (!(uw >= 0.0)) uw = 0.0;
-        if (!(us >= 0.0)) us = 0.0;
         jw = (int)uw; tw = uw - jw;
-        js = (int)us; ts = us - js;
         rw = t->wrow + ((size_t)i * nf + jw) * NWR;
-        rs = h->srow + ((size_t)i * nf + js) * NSR;
         va = rw[WR_A] + tw * rw[WR_SLOPE + WR_A];
         vb = rw[WR_B] + tw * rw[WR_SLOPE + WR_B];
         vfk = rw[WR_FK] + tw * rw[WR_SLOPE + WR_FK];
@@ -886,11 +931,7 @@ static inline void lookup(const CatHull *h, const CatTables *t, double heave, do
         vfr = rw[WR_FDRE] + tw * rw[WR_SLOPE + WR_FDRE];
         vfi = rw[WR_FDIM] + tw * rw[WR_SLOPE + WR_FDIM];
         ncl += rw[WR_CL];
-        vS = rs[SR_S] + ts * rs[SR_DS];
-        vM1 = rs[SR_M1] + ts * rs[SR_DM1];
-        vSP = rs[SR_SP];
-        vM1P = rs[SR_M1P];
-        ncs += rs[SR_CL];
+        static_station(h, ws, i, us, top, &q, o);            /* eqs. (21)-(23) */
         a_w += ws[0] * va; a_wx += ws[1] * va; a_wxx += ws[2] * va;
         b_w += ws[0] * vb; b_wx += ws[1] * vb; b_wxx += ws[2] * vb;
         fk_wc += ws[3] * vfk; fk_ws += ws[4] * vfk; fk_wxc += ws[5] * vfk;
@@ -900,14 +941,9 @@ static inline void lookup(const CatHull *h, const CatTables *t, double heave, do
         fr_wxs += ws[6] * vfr;
         fi_wc += ws[3] * vfi; fi_ws += ws[4] * vfi; fi_wxc += ws[5] * vfi;
         fi_wxs += ws[6] * vfi;
-        S_w += ws[0] * vS; S_wx += ws[1] * vS; M1_w += ws[0] * vM1;
-        SP_w += ws[0] * vSP; SP_wx += ws[1] * vSP; M1P_w += ws[0] * vM1P;
-        M1P_wx += ws[1] * vM1P;
-        if (station) {            /* the integrands at this station (CAT_SV_*) */
-            double *o = station + (size_t)i * CAT_NSV;
+        if (o) {                  /* the integrands at this station (CAT_SV_*) */
             o[CAT_SV_A] = va; o[CAT_SV_B] = vb; o[CAT_SV_FK] = vfk; o[CAT_SV_FKM] = vfkm;
-            o[CAT_SV_FDRE] = vfr; o[CAT_SV_FDIM] = vfi; o[CAT_SV_S] = vS; o[CAT_SV_M1] = vM1;
-            o[CAT_SV_SP] = vSP; o[CAT_SV_M1P] = vM1P;
+            o[CAT_SV_FDRE] = vfr; o[CAT_SV_FDIM] = vfi;
         }
         if (i == 0 || i == nx - 1) {
             double *e = end[i == 0 ? 0 : 1];
@@ -918,8 +954,8 @@ static inline void lookup(const CatHull *h, const CatTables *t, double heave, do
     I.fkm_wc = fkm_wc; I.fkm_ws = fkm_ws;
     I.fk_wc = fk_wc; I.fk_ws = fk_ws; I.fk_wxc = fk_wxc; I.fk_wxs = fk_wxs; I.fr_wc = fr_wc;
     I.fr_ws = fr_ws; I.fr_wxc = fr_wxc; I.fr_wxs = fr_wxs; I.fi_wc = fi_wc; I.fi_ws = fi_ws;
-    I.fi_wxc = fi_wxc; I.fi_wxs = fi_wxs; I.S_w = S_w; I.S_wx = S_wx; I.M1_w = M1_w;
-    I.SP_w = SP_w; I.SP_wx = SP_wx; I.M1P_w = M1P_w; I.M1P_wx = M1P_wx;
+    I.fi_wxc = fi_wxc; I.fi_wxs = fi_wxs;
+    static_sums_into(&q, &I);
     {   /* end terms [f]_L = f(bow) - f(stern) */
         int k;
         for (k = 0; k < 2; k++) {
@@ -945,7 +981,7 @@ static inline void lookup(const CatHull *h, const CatTables *t, double heave, do
         diffraction_force_variant(&I, t->forward_speed, t->omega_e, t->k, h->excitation_form, y);
     hydrostatic_force_terms(&I, db->rho, db->g, db->n_hulls, db->vcg, y);
     y[Y_NCLAMP] = ncl;
-    y[Y_NCLAMP_STATIC] = ncs;
+    y[Y_NCLAMP_STATIC] = q.ncs;
 }
 
 void cat_lookup(const CatHull *h, const CatTables *t, double heave, double pitch, double a,

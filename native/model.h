@@ -120,6 +120,13 @@ enum { CAT_SV_A, CAT_SV_B, CAT_SV_FK, CAT_SV_FKM, CAT_SV_FDRE, CAT_SV_FDIM, CAT_
 void cat_lookup_stations(const CatHull *h, const CatTables *t, double heave, double pitch,
                          double a, double b, double y[NY], double *station);
 
+/* the hydrostatic part of the lookup alone (the same function the lookup calls per station):
+ * y[Y_H3], y[Y_H5], y[Y_HL], y[Y_HQ3], y[Y_HQ5] and y[Y_NCLAMP_STATIC] at the calm-water
+ * draught (the other entries untouched); station: CAT_SV_S, _M1, _SP, _M1P per station (or
+ * NULL).  The memory strategy's hydrostatics (it needs no wave columns) */
+void cat_hydrostatic_lookup(const CatHull *h, const CatTables *t, double heave, double pitch,
+                            double y[NY], double *station);
+
 /* eqs. (21)-(23): the hydrostatic force and bow-down moment about the at-rest equilibrium:
  * linear, -C xi (yl NULL, C the restoring matrix), or the exact form from a lookup yl at the
  * instantaneous calm-water draught less its at-rest values (h3_rest, h5_rest) */

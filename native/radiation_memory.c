@@ -590,7 +590,7 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
         cat_hydrostatic_force(s->hull.C, NULL, 0.0, 0.0, y3, y5, &h3, &h5);
     } else {
         double yl[NY];
-        cat_lookup(&s->hull, &s->stat, y3, y5, 0.0, 0.0, yl);
+        cat_hydrostatic_lookup(&s->hull, &s->stat, y3, y5, yl, NULL);
         ncs = floor(yl[Y_NCLAMP_STATIC] + 0.5);
         cat_hydrostatic_force(NULL, yl, s->h3_rest, s->h5_rest, y3, y5, &h3, &h5);
     }
@@ -938,8 +938,8 @@ int cat_sea_station_forces(CatSea *s, const double *accelerations, CatStationFor
     /* the station pass at t sets the read-out levels (QNL) and the time vectors */
     cat_sea_station_densities(s, s->st.ks.time, y3, y5, dens);
     for (i = 0; i < nx; i++) station_readout(s, i, s->Xre, s->Xim, ainf + i, r + i, mu + i);
-    cat_lookup_stations(&s->hull, &s->stat, 0.0, 0.0, 0.0, 0.0, yl, s0);
-    if (!linear) cat_lookup_stations(&s->hull, &s->stat, y3, y5, 0.0, 0.0, yl, sv);
+    cat_hydrostatic_lookup(&s->hull, &s->stat, 0.0, 0.0, yl, s0);
+    if (!linear) cat_hydrostatic_lookup(&s->hull, &s->stat, y3, y5, yl, sv);
     memset(f->q, 0, 4 * (size_t)CAT_N_PARTS * nx * sizeof(double));
     for (i = 0; i < nx; i++) {
         const double *o = linear ? s0 + (size_t)i * CAT_NSV : sv + (size_t)i * CAT_NSV;
