@@ -38,9 +38,13 @@ int cat_regular_component(double amplitude, double frequency, CatWaves *w);
 /* a regular wave's new amplitude and frequency (SeaSimulator.set_wave: every component, the
  * peak) */
 void cat_waves_set_regular(CatWaves *w, double amplitude, double frequency);
-/* the phases theta_j(t) = omega_e,j (t - t_ref) + theta_ref_j of n components (_theta) */
-void cat_waves_theta(int n, const double *we, double t_ref, const double *theta_ref, double t,
-                     double *out);
+/* the phases theta_j(t) = omega_e,j (t - t_ref) + theta_ref_j of n components (_theta; inline:
+ * the frequency strategy's every RK4 stage) */
+static inline void cat_waves_theta(int n, const double *we, double t_ref,
+                                   const double *theta_ref, double t, double *out) {
+    int j;
+    for (j = 0; j < n; j++) out[j] = we[j] * (t - t_ref) + theta_ref[j];
+}
 /* the elevation at x of n components (wave_elevation): sum_j cos(k_j x) cs_j - sin(k_j x)
  * cs_{n+j} = sum_j R a_j cos(theta_j + k_j x), cs = R a (cos theta, sin theta) the time vector */
 double cat_waves_elevation(int n, const double *k, const double *cs, double x);

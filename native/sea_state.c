@@ -288,12 +288,6 @@ void cat_waves_set_regular(CatWaves *w, double amplitude, double frequency) {
     w->peak_frequency = frequency;
 }
 
-void cat_waves_theta(int n, const double *we, double t_ref, const double *theta_ref, double t,
-                     double *out) {
-    int j;
-    for (j = 0; j < n; j++) out[j] = we[j] * (t - t_ref) + theta_ref[j];
-}
-
 double cat_waves_elevation(int n, const double *k, const double *cs, double x) {
     int j;
     double z = 0.0;
