@@ -20,6 +20,14 @@
 #include "../native/radiation_memory.c"
 #include "../native/sea_excitation.c"
 
+/* the memory strategy's hydrostatics as the kernel calls them (an older kernel: the whole lookup
+ * at zero wave) */
+#ifdef CAT_HYDROSTATIC_LOOKUP
+#define HYDROSTATIC_LOOKUP(yl) cat_hydrostatic_lookup(&s.hull, &s.stat, y[0], y[1], yl, NULL)
+#else
+#define HYDROSTATIC_LOOKUP(yl) cat_lookup(&s.hull, &s.stat, y[0], y[1], 0.0, 0.0, yl)
+#endif
+
 #ifdef CAT_STATE_LAYOUT              /* issue 19: the kernel's part of the state (model.h) */
 #define KS_time ks.time
 #define KS_y ks.y
@@ -152,8 +160,7 @@ static void profile_sea(const char *name, const CatDatabase *db, int mode, int r
                                        sink = e.f3k; });
     if (mode != CAT_LINEAR) {
         double yl[NY];
-        PART("hydrostatic_lookup", 4 * nsub, { cat_lookup(&s.hull, &s.stat, y[0], y[1], 0.0,
-                                                          0.0, yl); sink = yl[0]; });
+        PART("hydrostatic_lookup", 4 * nsub, { HYDROSTATIC_LOOKUP(yl); sink = yl[Y_H3]; });
     }
     /* the whole right-hand side less the two parts above: the memory read-out (a_inf, rho, m
      * at the level of each station), X' and the radiation force sums, the 2x2 solve */
@@ -171,7 +178,7 @@ static void profile_sea(const char *name, const CatDatabase *db, int mode, int r
             t0 = now();
             for (k = 0; k < STEPS; k++) {           /* rhs's other calls: subtracted */
                 cat_sea_exciting_forces(&s, y[0], y[1], &e);
-                if (mode != CAT_LINEAR) cat_lookup(&s.hull, &s.stat, y[0], y[1], 0.0, 0.0, yl);
+                if (mode != CAT_LINEAR) HYDROSTATIC_LOOKUP(yl);
                 sink = e.f3k + cat_sea_time_vectors(&s, t);
             }
             b = now() - t0;
@@ -203,8 +210,12 @@ static void profile_sea(const char *name, const CatDatabase *db, int mode, int r
 #endif
     if (q.validity != CAT_VALIDITY_IGNORE) {
         CatValidityWave w;
+#ifdef CAT_VALIDITY_STATIONS                 /* validity.h: the wave without a message buffer */
+        PART("validity_wave", 1, { cat_sea_validity_wave(&s, t, dt, &w); sink = w.zr; });
+#else
         char steep[CAT_VALIDITY_MSGLEN];
         PART("validity_wave", 1, { cat_sea_validity_wave(&s, t, dt, &w, steep); sink = w.zr; });
+#endif
     }
     printf("%s rest 1 %.4f\n", name, total - parts);
     cat_sea_set_state(&s, st, cat_sea_state_size(&s), err);

@@ -126,6 +126,7 @@ void cat_lookup_stations(const CatHull *h, const CatTables *t, double heave, dou
  * NULL).  The memory strategy's hydrostatics (it needs no wave columns) */
 void cat_hydrostatic_lookup(const CatHull *h, const CatTables *t, double heave, double pitch,
                             double y[NY], double *station);
+#define CAT_HYDROSTATIC_LOOKUP 1    /* for drivers built against older kernels too */
 
 /* eqs. (21)-(23): the hydrostatic force and bow-down moment about the at-rest equilibrium:
  * linear, -C xi (yl NULL, C the restoring matrix), or the exact form from a lookup yl at the
@@ -205,6 +206,8 @@ typedef struct {
     CatSimState st;
     CatWaves sea;             /* the regular wave: one component (amplitude, frequency of st) */
     double *zeta;             /* the wave elevation at the stations (the validity checks) */
+    double zeta_t, zeta_phase;              /* at this time and phase (made when needed) */
+    char steepness[CAT_VALIDITY_MSGLEN];    /* the wave's steepness message, "" if none */
     double omega_e, k, encounter_period, ramp_end;
     /* viscous cross-flow drag (viscous.c): per station c, the wave velocity factors, the
      * Lorentz coefficient (linear mode) and the linear-system terms B_V, C_V, F_V */

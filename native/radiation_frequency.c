@@ -37,12 +37,19 @@ static void radiation_inertia_split(double M, double I55, double A33, double A35
 /* ------------------------------------------------------------------------------------------
  * Simulator (model.py Simulator)
  * ---------------------------------------------------------------------------------------- */
+/* the steepness message of the regular wave (the sea's, sea_state.c), when k or zeta0 change */
+static void sim_steepness(CatSimulator *s) {
+    cat_waves_steepness(&s->sea, CAT_SEA_REGULAR, s->k, 0.0, s->hull.db->g, s->steepness,
+                        sizeof s->steepness);
+}
+
 static int sim_prepare(CatSimulator *s, char *err) {              /* Simulator._prepare */
     if (cat_prepare(&s->hull, s->sea.frequency[0], s->st.ks.forward_speed, &s->tab, err) != 0)
         return -1;
     s->omega_e = s->tab.omega_e;
     s->k = s->tab.k;
     s->encounter_period = 2.0 * M_PI / s->tab.omega_e;
+    sim_steepness(s);
     if (s->st.ks.ramp_duration < 0.0)    /* fixed by the first preparation (encounter period) */
         s->st.ks.ramp_duration = s->st.ramp_periods * s->encounter_period;
     s->ramp_end = s->st.start_from_linear ? 0.0 : s->st.ks.ramp_duration;
@@ -198,6 +205,7 @@ int cat_sim_set_state(CatSimulator *s, const CatDatabase *db, const CatSimState 
         if (sim_prepare(s, err) != 0) { s->st = old; goto restore_sea; }
     } else {
         s->ramp_end = s->st.start_from_linear ? 0.0 : s->st.ks.ramp_duration;
+        sim_steepness(s);                /* the restored amplitude's */
     }
     return 0;
 restore_sea:
@@ -218,6 +226,7 @@ static int parameters_prepare(void *ctx, char *err) { return sim_prepare(ctx, er
 static void amplitude_set(void *ctx, int changed) {
     CatSimulator *s = ctx;
     if (changed && s->visc_linear) cat_viscous_prepare(s);
+    sim_steepness(s);
 }
 
 static const CatParameterStrategy FREQUENCY_PARAMETERS = {speed_check, NULL, parameters_prepare,
@@ -341,24 +350,33 @@ static int stage(void *ctx, int k, int i, double h, double t, const double y[4],
     return rhs(s, t, phase_at(s, t), y, acc, NULL, err);
 }
 
-/* ValidityMonitor._wave_terms: the regular wave at the stations (the sea's elevation) */
-static void validity_wave(void *ctx, double t, double dt, CatValidityWave *w,
-                          char steep[CAT_VALIDITY_MSGLEN]) {
+/* the regular wave at the stations at zeta_t, zeta_phase (the sea's elevation, with the tables'
+ * cos kx, sin kx: -sin(k x) cs_1 = sin(k x) (-cs_1) to the bit) */
+static const double *station_elevation(void *ctx) {
     CatSimulator *s = ctx;
     double cs[2];
     int i;
-    time_vector(s, t, phase_after(s, dt), cs);
-    cs[1] = -cs[1];     /* the tables' sin(k x): -sin(k x) cs_1 = sin(k x) (-cs_1) to the bit */
+    time_vector(s, s->zeta_t, s->zeta_phase, cs);
+    cs[1] = -cs[1];
     for (i = 0; i < s->hull.n_x; i++)
         s->zeta[i] = cat_waves_elevation_rows(1, s->tab.c + i, s->tab.s + i, cs);
+    return s->zeta;
+}
+
+/* ValidityMonitor._wave_terms: the regular wave at the step end (its elevation at the stations
+ * made only when a check reaches them) */
+static void validity_wave(void *ctx, double t, double dt, CatValidityWave *w) {
+    CatSimulator *s = ctx;
+    s->zeta_t = t;
+    s->zeta_phase = phase_after(s, dt);
     w->hull = &s->hull;
     w->zr = s->sea.amplitude[0] * sim_ramp(s, t);
-    w->zeta = s->zeta;
+    w->zeta = NULL;
+    w->stations = station_elevation;
+    w->ctx = s;
     w->encounter_period = s->encounter_period;
     w->linear = s->st.mode == CAT_LINEAR;
-    cat_waves_steepness(&s->sea, CAT_SEA_REGULAR, s->k, 0.0, s->hull.db->g, steep,
-                        CAT_VALIDITY_MSGLEN);
-    w->steepness = steep[0] ? steep : NULL;
+    w->steepness = s->steepness[0] ? s->steepness : NULL;
 }
 
 static void commit(void *ctx, double dt) {

@@ -227,7 +227,6 @@ void cat_sea_exciting_forces(CatSea *s, double y3, double y5, CatSeaExcitation *
 void cat_sea_station_densities(CatSea *s, double t, double y3, double y5, double *dens);
 double cat_sea_elevation(CatSea *s, double xp);  /* the elevation at x (time vectors' t) */
 /* the wave of the validity checks (a CatStrategy callback: ctx is the CatSea) */
-void cat_sea_validity_wave(void *ctx, double t, double dt, CatValidityWave *w,
-                           char steep[CAT_VALIDITY_MSGLEN]);
+void cat_sea_validity_wave(void *ctx, double t, double dt, CatValidityWave *w);
 
 #endif

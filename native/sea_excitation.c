@@ -464,11 +464,10 @@ double cat_sea_elevation(CatSea *s, double xp) {       /* wave_elevation (cs of 
 
 /* SeaSimulator.validity_wave(t): zeta at the stations (the summed, ramped components), its
  * largest |zeta| and the sea's steepness message */
-void cat_sea_validity_wave(void *ctx, double t, double dt, CatValidityWave *w,
-                          char steep[CAT_VALIDITY_MSGLEN]) {
+void cat_sea_validity_wave(void *ctx, double t, double dt, CatValidityWave *w) {
     CatSea *s = ctx;
     int nx = s->hull.n_x, n = s->sea.n, i, cached;
-    (void)dt; (void)steep;
+    (void)dt;
     cat_sea_time_vectors(s, t);
     /* the station pass of the last stage had these time vectors (QNL: stage 4 ends the step):
      * its zeta, the same dot products (issue 21) */
@@ -483,6 +482,8 @@ void cat_sea_validity_wave(void *ctx, double t, double dt, CatValidityWave *w,
     }
     w->hull = &s->hull;
     w->zeta = s->zeta;
+    w->stations = NULL;
+    w->ctx = NULL;
     w->linear = s->p.mode == CAT_LINEAR;
     w->steepness = s->steepness[0] ? s->steepness : NULL;
     w->encounter_period = 2.0 * M_PI / s->peak_we;

@@ -107,8 +107,7 @@ int cat_step(const CatStrategy *S, void *ctx, const CatStep *p, double y[4], dou
     if (whole) return cat_range_whole_step(&rng, whole, y3, y5, t0 + dt, err);
     if (p->validity != CAT_VALIDITY_IGNORE) {  /* hook: validity checks (validity.c) */
         CatValidityWave w;
-        char steep[CAT_VALIDITY_MSGLEN];
-        S->validity_wave(ctx, t0 + dt, dt, &w, steep);
+        S->validity_wave(ctx, t0 + dt, dt, &w);
         if (cat_validity_episodes(&w, p->validity, p->validity_active, p->validity_last, y3, y5,
                                   t0 + dt, p->validity_messages, p->n_validity_messages, err))
             return -1;                              /* not committed */

@@ -70,10 +70,8 @@ typedef struct {
     void (*substep_end)(void *ctx);
     /* after the sub-steps: 0, or -1 with the message (e.g. the extra states overflowed) */
     int (*states_check)(void *ctx, const CatPhysicalRange *r, double t, char *err);
-    /* the wave of the validity checks at the step end t = t0 + dt (steep: a buffer for the
-     * steepness message) */
-    void (*validity_wave)(void *ctx, double t, double dt, CatValidityWave *w,
-                          char steep[CAT_VALIDITY_MSGLEN]);
+    /* the wave of the validity checks at the step end t = t0 + dt */
+    void (*validity_wave)(void *ctx, double t, double dt, CatValidityWave *w);
     /* the strategy's part of the commit (e.g. the wave phase) */
     void (*commit)(void *ctx, double dt);
     /* the sub-step ends: 0: t + h (Simulator.step), 1: t0 + (i + 1) h, the last t0 + dt

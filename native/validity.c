@@ -24,6 +24,7 @@ static double largest_draught(const CatValidityWave *w, double heave, double pit
                               double limit) {
     const CatHull *h = w->hull;
     double d_rest_max = h->d_rest[0], x_max = fabs(h->x[0]), d_max, calm_max;
+    const double *zetas;
     int i;
     for (i = 1; i < h->n_x; i++) {
         if (h->d_rest[i] > d_rest_max) d_rest_max = h->d_rest[i];
@@ -31,9 +32,10 @@ static double largest_draught(const CatValidityWave *w, double heave, double pit
     }
     d_max = d_rest_max - heave + x_max * fabs(pitch) + w->zr;   /* >= every draught */
     if (!(d_max >= limit)) return d_max;
+    zetas = w->zeta ? w->zeta : w->stations(w->ctx);
     for (i = 0; i < h->n_x; i++) {
         double x = h->x[i], motion = heave - x * pitch;
-        double zeta = w->zeta[i];
+        double zeta = zetas[i];
         double d = (h->d_rest[i] + zeta) - motion;                          /* eq. (3) */
         double calm = h->d_rest[i] - motion;
         if (i == 0 || d > d_max) d_max = d;

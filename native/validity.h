@@ -22,12 +22,18 @@
 typedef struct {
     const CatHull *hull;
     double zr;                  /* an upper bound of |zeta| at every station */
-    const double *zeta;         /* zeta at the stations (sea.h cat_waves_elevation) */
+    const double *zeta;         /* zeta at the stations (sea.h cat_waves_elevation_rows), or
+                                 * NULL: stations(ctx) gives them when a check needs them */
+    const double *(*stations)(void *ctx);
+    void *ctx;
     const char *steepness;      /* NULL, or the steepness message (cat_steepness_message) */
     double encounter_period;    /* an episode ends when it has not held for this long */
     int linear;                 /* mode = linear: coefficients at the at-rest draught (the
                                  * messages say nothing is clamped, _above_top) */
 } CatValidityWave;
+
+#define CAT_VALIDITY_STATIONS 1     /* zeta or stations(ctx); the strategies' validity_wave
+                                     * without a message buffer (drivers of older kernels) */
 
 /* breaking_steepness_problem's text for a wave (sea_state 0: H/lambda > 1/7) or a sea state
  * (1: Hs/lambda_p > 1/15) */
