@@ -355,32 +355,32 @@ fail:
 }
 
 /* ------------------------------------------------------------------ parameters */
-int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
-    double uhi, old = s->st.ks.forward_speed;
-    char r[40];
-    if (!isfinite(U)) {
-        cat_repr(U, r, sizeof r);
-        cat_fail(err, "forward_speed = %s is not finite; forward_speed must be a finite number "
-                 "in m/s", r);
-        return -1;
-    }
-    if (U == s->st.ks.forward_speed) return 0;
-    uhi = cat_forward_speed_max(s->db, 0.0);
-    if (!(0.0 <= U && U <= uhi * (1 + 1e-9))) {
-        cat_fail(err, "forward_speed = %.6g m/s is outside the allowed range [0, %.6g] m/s", U,
-                 uhi);
-        return -1;
-    }
+/* the memory strategy's part of a speed or wave change: the phases held (the encounter
+ * frequencies change), the excitation tables; a new amplitude: the amplitude vectors, the
+ * speed terms, the steepness, the time vectors' cache */
+static void speed_hold_phases(void *ctx) {
+    CatSea *s = ctx;
     cat_sea_theta(s, s->st.ks.time, s->theta_ref);        /* phases continuous */
     cat_sea_phase_reference(s, s->st.ks.time, s->theta_ref);
-    s->st.ks.forward_speed = U;
-    if (prepare_speed(s, err) != 0) {
-        char e2[CAT_ERRLEN];
-        s->st.ks.forward_speed = old;
-        prepare_speed(s, e2);
-        return -1;
-    }
-    return 0;
+}
+
+static int speed_prepare(void *ctx, char *err) { return prepare_speed(ctx, err); }
+
+static void amplitude_set(void *ctx, int changed) {
+    CatSea *s = ctx;
+    int j;
+    (void)changed;
+    s->cs_valid = 0;
+    for (j = 0; j < 2 * s->sea.n; j++) s->amp2[j] = s->st.ks.wave_amplitude;
+    cat_sea_speed_terms(s);
+    cat_sea_steepness(s);
+}
+
+static const CatParameterStrategy MEMORY_PARAMETERS = {NULL, speed_hold_phases, speed_prepare,
+                                                  amplitude_set};
+
+int cat_sea_set_forward_speed(CatSea *s, double U, char *err) {
+    return cat_set_forward_speed(&MEMORY_PARAMETERS, s, &s->hull, &s->st.ks, U, err);
 }
 
 /* memory_speed.static_pitch_stiffness: C55 - U^2 (w - e x) @ c, c = a(0) of the fit (a_inf -
@@ -426,25 +426,8 @@ int cat_sea_static_problem(const CatSea *s, char *msg, size_t n) {
 }
 
 int cat_sea_set_wave(CatSea *s, double amplitude, double frequency, char *err) {
-    int n = s->sea.n, j;
-    if (s->p.sea_state != CAT_SEA_REGULAR) return 0;
-    s->cs_valid = 0;
-    s->st.ks.wave_amplitude = amplitude;
-    for (j = 0; j < n; j++) s->sea.amplitude[j] = amplitude;
-    for (j = 0; j < 2 * n; j++) s->amp2[j] = amplitude;
-    cat_sea_speed_terms(s);
-    cat_sea_steepness(s);
-    if (frequency != s->st.ks.wave_frequency) {
-        if (cat_check_frequency_and_speed(&s->hull, frequency, s->st.ks.forward_speed, err))
-            return -1;
-        cat_sea_theta(s, s->st.ks.time, s->theta_ref);
-        cat_sea_phase_reference(s, s->st.ks.time, s->theta_ref);
-        s->st.ks.wave_frequency = frequency;
-        for (j = 0; j < n; j++) s->sea.frequency[j] = frequency;
-        s->sea.peak_frequency = frequency;
-        if (prepare_speed(s, err) != 0) return -1;
-    }
-    return 0;
+    return cat_set_wave(&MEMORY_PARAMETERS, s, &s->hull, &s->st.ks, &s->sea,
+                        s->p.sea_state == CAT_SEA_REGULAR, amplitude, frequency, err);
 }
 
 /* ------------------------------------------------------------------ dynamics */
@@ -607,7 +590,7 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
         cat_hydrostatic_force(s->hull.C, NULL, 0.0, 0.0, y3, y5, &h3, &h5);
     } else {
         double yl[NY];
-        cat_lookup(&s->hull, &s->stat, y3, y5, 0.0, 0.0, yl);
+        cat_hydrostatic_lookup(&s->hull, &s->stat, y3, y5, yl, NULL);
         ncs = floor(yl[Y_NCLAMP_STATIC] + 0.5);
         cat_hydrostatic_force(NULL, yl, s->h3_rest, s->h5_rest, y3, y5, &h3, &h5);
     }
@@ -955,8 +938,8 @@ int cat_sea_station_forces(CatSea *s, const double *accelerations, CatStationFor
     /* the station pass at t sets the read-out levels (QNL) and the time vectors */
     cat_sea_station_densities(s, s->st.ks.time, y3, y5, dens);
     for (i = 0; i < nx; i++) station_readout(s, i, s->Xre, s->Xim, ainf + i, r + i, mu + i);
-    cat_lookup_stations(&s->hull, &s->stat, 0.0, 0.0, 0.0, 0.0, yl, s0);
-    if (!linear) cat_lookup_stations(&s->hull, &s->stat, y3, y5, 0.0, 0.0, yl, sv);
+    cat_hydrostatic_lookup(&s->hull, &s->stat, 0.0, 0.0, yl, s0);
+    if (!linear) cat_hydrostatic_lookup(&s->hull, &s->stat, y3, y5, yl, sv);
     memset(f->q, 0, 4 * (size_t)CAT_N_PARTS * nx * sizeof(double));
     for (i = 0; i < nx; i++) {
         const double *o = linear ? s0 + (size_t)i * CAT_NSV : sv + (size_t)i * CAT_NSV;

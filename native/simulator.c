@@ -1,5 +1,6 @@
 /* The one time-domain kernel (simulator.h): ramp, equations of motion, RK4 step, outputs. */
 #include "simulator.h"
+#include "sea.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -106,8 +107,7 @@ int cat_step(const CatStrategy *S, void *ctx, const CatStep *p, double y[4], dou
     if (whole) return cat_range_whole_step(&rng, whole, y3, y5, t0 + dt, err);
     if (p->validity != CAT_VALIDITY_IGNORE) {  /* hook: validity checks (validity.c) */
         CatValidityWave w;
-        char steep[CAT_VALIDITY_MSGLEN];
-        S->validity_wave(ctx, t0 + dt, dt, &w, steep);
+        S->validity_wave(ctx, t0 + dt, dt, &w);
         if (cat_validity_episodes(&w, p->validity, p->validity_active, p->validity_last, y3, y5,
                                   t0 + dt, p->validity_messages, p->n_validity_messages, err))
             return -1;                              /* not committed */
@@ -115,6 +115,59 @@ int cat_step(const CatStrategy *S, void *ctx, const CatStep *p, double y[4], dou
     y[0] = y3; y[1] = y5; y[2] = v3; y[3] = v5;
     *time = t0 + dt;
     if (S->commit) S->commit(ctx, dt);
+    return 0;
+}
+
+int cat_set_forward_speed(const CatParameterStrategy *S, void *ctx, const CatHull *hull,
+                          CatKernelState *ks, double U, char *err) {
+    double uhi, old = ks->forward_speed;
+    char r[40];
+    if (!isfinite(U)) {
+        cat_repr(U, r, sizeof r);
+        cat_fail(err, "forward_speed = %s is not finite; forward_speed must be a finite number "
+                 "in m/s", r);
+        return -1;
+    }
+    if (U == old) return 0;
+    uhi = cat_forward_speed_max(hull->db, 0.0);
+    if (!(0.0 <= U && U <= uhi * (1 + 1e-9))) {
+        cat_fail(err, "forward_speed = %.6g m/s is outside the allowed range [0, %.6g] m/s", U,
+                 uhi);
+        return -1;
+    }
+    if (S->speed_check && S->speed_check(ctx, U, err)) return -1;
+    if (S->hold_phases) S->hold_phases(ctx);
+    ks->forward_speed = U;
+    if (S->prepare(ctx, err) != 0) {         /* rolled back: the old speed's tables */
+        char e2[CAT_ERRLEN];
+        ks->forward_speed = old;
+        S->prepare(ctx, e2);
+        return -1;
+    }
+    return 0;
+}
+
+int cat_set_wave(const CatParameterStrategy *S, void *ctx, const CatHull *hull,
+                 CatKernelState *ks, CatWaves *sea, int regular, double amplitude,
+                 double frequency, char *err) {
+    double old = ks->wave_frequency;
+    int changed = amplitude != ks->wave_amplitude;
+    if (!regular) return 0;
+    ks->wave_amplitude = amplitude;
+    cat_waves_set_regular(sea, amplitude, old);
+    if (S->amplitude_set) S->amplitude_set(ctx, changed);
+    if (frequency == old) return 0;
+    if (cat_check_frequency_and_speed(hull, frequency, ks->forward_speed, err)) return -1;
+    if (S->hold_phases) S->hold_phases(ctx);
+    ks->wave_frequency = frequency;
+    cat_waves_set_regular(sea, amplitude, frequency);
+    if (S->prepare(ctx, err) != 0) {         /* rolled back: the old frequency's tables */
+        char e2[CAT_ERRLEN];
+        ks->wave_frequency = old;
+        cat_waves_set_regular(sea, amplitude, old);
+        S->prepare(ctx, e2);
+        return -1;
+    }
     return 0;
 }
 
