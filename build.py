@@ -58,7 +58,15 @@ GRID_OPTIONS = (
     ("draughts", "--draughts", int, 12, "number of draught levels"),
     ("wave_frequency_range", "--wave-frequency-range", float, (1.5, 7.5),
      "wave frequencies w0 to cover [rad/s] (MIN MAX)"),
-    ("frequencies", "--frequencies", int, 40, "number of encounter frequencies"),
+    ("frequencies", "--frequencies", int, None,
+     "number of encounter frequencies of the regular-wave range (default: 44 graded, 40 "
+     "uniform; the tail adds its own)"),
+    # the spacing of the omega axis (database_builder.database.omega_axis; also python -m
+    # database_builder --omega-axis, whose default is "uniform"): build.py ships "graded", dense
+    # below 0.8 w0_max where a33, b33 turn (docs/validation/between_samples.md)
+    ("omega_axis", "--omega-axis", str, "graded",
+     "spacing of the omega axis: graded (dense below the knee 0.8 x the top wave frequency, "
+     "spacing growing like omega above) or uniform (the axis of builds before issue 18 s. 3)"),
     ("wavenumbers", "--wavenumbers", int, 24, "number of wave numbers"),
     ("max_froude", "--max-froude", float, 0.7, "largest Froude number"),
     ("panels", "--panels", int, 20, "panels per side of a demi-hull section"),
@@ -71,6 +79,8 @@ GRID_OPTIONS = (
      "extend the wavenumber axis to this wave number [rad/m] (spacing +15 %% per sample; "
      "0: no tail)"),
 )
+#: the omega-axis spacings (= database_builder.database.OMEGA_AXES, checked there)
+OMEGA_AXES = ("uniform", "graded")
 #: growth of the sample spacing along an axis's tail (extend_axis)
 TAIL_RATIO = 1.15
 
@@ -91,6 +101,8 @@ def parse_args(argv=None):
         if isinstance(default, tuple):
             g.add_argument(flag, dest=dest, type=typ, nargs=2, default=default,
                            metavar=("MIN", "MAX"), help=text)
+        elif dest == "omega_axis":
+            g.add_argument(flag, dest=dest, choices=OMEGA_AXES, default=default, help=text)
         else:
             g.add_argument(flag, dest=dest, type=typ, default=default, help=text)
     g.add_argument("--workers", type=int, default=None,
@@ -174,7 +186,8 @@ def build_or_reuse_database(hull_file: Path, options: dict, workers=None,
     grid = default_grid(hull, n_draughts=options["draughts"],
                         wave_frequency_range=tuple(options["wave_frequency_range"]),
                         n_omega=options["frequencies"], n_wavenumber=options["wavenumbers"],
-                        max_froude_number=options["max_froude"], n_panels=options["panels"])
+                        max_froude_number=options["max_froude"], n_panels=options["panels"],
+                        omega_axis_kind=options.get("omega_axis", "uniform"))
     grid = dataclasses.replace(
         grid, omega=extend_axis(grid.omega, options["tail_encounter_frequency"]),
         wavenumber=extend_axis(grid.wavenumber, options["tail_wavenumber"]))

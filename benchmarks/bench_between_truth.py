@@ -173,7 +173,8 @@ def print_results(results, title):
 
 # --- --emulate: refined databases and other fits, from the true coefficients at k/8 ---------
 EMULATIONS = (("54", {}), ("54", {"spacing": 0.05}), ("54", {"cap_weight": 0.0}),
-              ("69", {}), ("107", {}), ("213", {}), ("213", {"cap_weight": 0.0}))
+              ("54", {"cap_weight": 1.0}), ("69", {}), ("107", {}), ("213", {}),
+              ("213", {"cap_weight": 0.0}))
 
 
 def emulated_fit(D, aD, bD, a_inf, spacing=None, cap_weight=None):
@@ -185,7 +186,7 @@ def emulated_fit(D, aD, bD, a_inf, spacing=None, cap_weight=None):
     tr = mr.elementary_transforms(mr.fit_rows(D), poles)
     W = np.zeros((aD.shape[0], poles.size))
     keep = mr.CAP_WEIGHT
-    mr.CAP_WEIGHT = keep if cap_weight is None else max(cap_weight, 1e-9)
+    mr.CAP_WEIGHT = keep if cap_weight is None else cap_weight
     try:
         for i in range(aD.shape[0]):
             if np.any(bD[i]):
@@ -275,10 +276,13 @@ def main(argv=None):
                          "check's 1/4, 1/2, 3/4; N = 8: also the points between the fit's rows)")
     ap.add_argument("--emulate", action="store_true",
                     help="also refined axes and other fits, from the true values at k/8")
+    ap.add_argument("--omega-axis", choices=("graded", "uniform"), default="graded",
+                    help="the database's omega axis (build.py --omega-axis; uniform: the axis "
+                         "shipped before issue 18 s. 3)")
     args = ap.parse_args(argv)
     build = load_build_script()
-    path = build.build_or_reuse_database(build.DEFAULT_HULL,
-                                         build.grid_options(build.parse_args([])))
+    path = build.build_or_reuse_database(build.DEFAULT_HULL, build.grid_options(
+        build.parse_args(["--omega-axis", args.omega_axis])))
     db = load_database(path)
     rows = subdivided(db.omega, args.subdivide)
     cache = build.CACHE_DIR / f"{path.stem}-true-between-{args.subdivide}.npz"

@@ -4,7 +4,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .database import DEFAULT_GAP_DAMPING, build_database, default_grid, write_database
+from .database import (DEFAULT_GAP_DAMPING, GRADED_KNEE, OMEGA_AXES, build_database, default_grid,
+                       write_database)
 from .hull import HullFileError, load_hull
 
 
@@ -16,8 +17,12 @@ def main(argv=None) -> int:
     p.add_argument("--draughts", type=int, default=12, help="number of draught levels (12)")
     p.add_argument("--wave-frequency-range", type=float, nargs=2, default=(1.5, 7.5),
                    metavar=("MIN", "MAX"), help="wave frequencies ω0 to cover [rad/s] (1.5 7.5)")
-    p.add_argument("--frequencies", type=int, default=40,
-                   help="number of encounter frequencies (40)")
+    p.add_argument("--frequencies", type=int, default=None,
+                   help="number of encounter frequencies (40 uniform, 44 graded)")
+    p.add_argument("--omega-axis", choices=OMEGA_AXES, default="uniform",
+                   help="spacing of the encounter frequencies: uniform, or graded (uniform "
+                        f"below {GRADED_KNEE:g} x the top wave frequency, growing like omega "
+                        "above: what build.py ships) (uniform)")
     p.add_argument("--wavenumbers", type=int, default=24, help="number of wave numbers (24)")
     p.add_argument("--max-froude", type=float, default=0.7, help="largest Froude number (0.7)")
     p.add_argument("--panels", type=int, default=20,
@@ -36,7 +41,7 @@ def main(argv=None) -> int:
         grid = default_grid(hull, n_draughts=a.draughts, wave_frequency_range=a.wave_frequency_range,
                             n_omega=a.frequencies, n_wavenumber=a.wavenumbers,
                             max_froude_number=a.max_froude, n_panels=a.panels,
-                            gap_damping=a.gap_damping)
+                            gap_damping=a.gap_damping, omega_axis_kind=a.omega_axis)
     except (HullFileError, ValueError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -50,12 +50,45 @@ class Grid:
     max_froude_number: float
     n_panels: int = 20
     gap_damping: float = 0.0   # damping-lid ε on the gap between the demi-hulls (eq. S2g)
+    omega_axis: str = "uniform"   # how the omega samples are spaced (OMEGA_AXES)
 
 
-def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_omega=40,
-                 n_wavenumber=24, max_froude_number=0.7, n_panels=20, gap_damping=None) -> Grid:
+#: the spacings of the omega axis (``omega_axis``, CLI --omega-axis, database attribute):
+#: "uniform" equally spaced; "graded" equally spaced below the knee GRADED_KNEE x w0_max (where
+#: a33, b33 turn: the heave, pitch and gap resonances), above it spacings growing in proportion
+#: to omega (uniform in the knee's log), the same number of samples
+OMEGA_AXES = ("uniform", "graded")
+GRADED_KNEE = 0.8
+#: number of omega_e of the regular-wave range when none is given, per axis (the graded
+#: default: 44 + the tail = 54 on the example, as many as the uniform 40 + its longer tail)
+DEFAULT_N_OMEGA = {"uniform": 40, "graded": 44}
+
+
+def omega_axis(lo, hi, n, kind="uniform", knee=None):
+    """``n`` encounter frequencies from ``lo`` to ``hi`` [rad/s] (both included), spaced as
+    ``kind`` (OMEGA_AXES): "graded" is uniform in s(w) = w below ``knee`` and in
+    s(w) = knee (1 + ln(w / knee)) above it (continuous, with its slope), so that the spacing
+    grows like w / knee there; no knee (or one above ``hi``): uniform."""
+    if kind not in OMEGA_AXES:
+        raise ValueError(f"omega_axis must be one of {OMEGA_AXES}, got {kind!r}")
+    if n < 2 or not (0 < lo < hi):
+        raise ValueError(f"an omega axis needs n >= 2 and 0 < lo < hi, got {n}, {lo}, {hi}")
+    if kind == "uniform" or knee is None or knee >= hi:
+        return np.linspace(lo, hi, n)
+    knee = max(float(knee), float(lo))
+    s = np.linspace(lo, knee * (1.0 + np.log(hi / knee)), n)
+    w = np.where(s <= knee, s, knee * np.exp(s / knee - 1.0))
+    w[0], w[-1] = lo, hi
+    return w
+
+
+def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_omega=None,
+                 n_wavenumber=24, max_froude_number=0.7, n_panels=20, gap_damping=None,
+                 omega_axis_kind="uniform") -> Grid:
     """Grid for wave frequencies ω0 in `wave_frequency_range` [rad/s] and speeds up to
     `max_froude_number`: ωe from ω0_min to ω0_max + k_max U_max (head seas), k from ω0²/g.
+    omega_axis_kind: the spacing of the ωe samples (:func:`omega_axis`, knee GRADED_KNEE ω0_max);
+    n_omega: their number (None: DEFAULT_N_OMEGA of the kind).
     gap_damping (damping-lid ε): None takes the hull file's `gap_damping`, else
     DEFAULT_GAP_DAMPING; a monohull has no gap (ε is then recorded as 0).
 
@@ -65,6 +98,10 @@ def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_o
     w0_min, w0_max = (float(v) for v in wave_frequency_range)
     if not (0 < w0_min < w0_max):
         raise ValueError(f"wave_frequency_range must be 0 < min < max, got {wave_frequency_range}")
+    if omega_axis_kind not in OMEGA_AXES:
+        raise ValueError(f"omega_axis must be one of {OMEGA_AXES}, got {omega_axis_kind!r}")
+    if n_omega is None:
+        n_omega = DEFAULT_N_OMEGA[omega_axis_kind]
     if n_draughts < 4 or n_omega < 2 or n_wavenumber < 2:
         raise ValueError("need at least 4 draught levels, 2 frequencies and 2 wave numbers")
     if max_froude_number < 0:
@@ -72,7 +109,8 @@ def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_o
     g = hull.g
     u_max = max_froude_number * np.sqrt(g * hull_length(hull))
     k_min, k_max = w0_min**2 / g, w0_max**2 / g
-    omega = np.linspace(w0_min, w0_max + k_max * u_max, n_omega)
+    omega = omega_axis(w0_min, w0_max + k_max * u_max, n_omega, omega_axis_kind,
+                       GRADED_KNEE * w0_max)
     wavenumber = np.linspace(k_min, k_max, n_wavenumber)
     T = hull.design_draught
     top = hull.deck_height if hull.wetdeck_height is None else min(hull.deck_height,
@@ -86,7 +124,7 @@ def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_o
     if hull.separation <= 0:
         gap_damping = 0.0
     return Grid(np.concatenate([below, above]), omega, wavenumber, float(max_froude_number),
-                int(n_panels), float(gap_damping))
+                int(n_panels), float(gap_damping), omega_axis_kind)
 
 
 def _solve_task(args):
@@ -252,7 +290,7 @@ def _attributes(hull: Hull, grid: Grid) -> dict:
         "pitch_radius_of_gyration": hull.pitch_radius_of_gyration, "rho": hull.rho,
         "g": hull.g, "max_froude_number": grid.max_froude_number,
         "length": hull_length(hull), "n_panels": grid.n_panels,
-        "gap_damping": grid.gap_damping,
+        "gap_damping": grid.gap_damping, "omega_axis": grid.omega_axis,
         "gap_damping_solver": ("none (undamped 2D sections)" if grid.gap_damping == 0 else
                                "damping lid on the free surface between the demi-hulls: source "
                                "panels from the inner waterline to y = 0 with dphi/dz - "

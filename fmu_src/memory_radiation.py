@@ -10,8 +10,9 @@ K is fitted, per station and draught level, as a NON-NEGATIVE sum of elementary 
 K_k(t) = (1/Omega_k) d/dt(e^{-sigma_k t} sin Omega_k t) = Re(c_k e^{p_k t}) (:func:`passive_fit`):
 each has b_k(w) >= 0 and b_k(0) = 0, so the fitted radiation is passive at every frequency, has
 the 2D b33(0) = 0, and (a, b) are Kramers-Kronig consistent by construction; a_inf is the
-database's ``added_mass_infinite`` when it has one, else the fit's constant; a_fit(0) is held
-below a Kramers-Kronig bound (:func:`zero_frequency_cap`) instead of following the 2D log growth.
+database's ``added_mass_infinite`` when it has one, else the fit's constant; a_fit(0) is finite
+(the kernels' sum, not the 2D log growth) and weakly pulled below a Kramers-Kronig bound
+(:func:`zero_frequency_cap`, CAP_WEIGHT).
 The kernels kept are common to all draughts of a station.  State space: x_k' = p_k x_k + V
 (p_k = -sigma_k + i Omega_k, V the section's vertical velocity), memory force density
 r = Re sum rho_k x_k = int K V (rho_k = w_k c_k), memory momentum mu = Re sum (rho_k/p_k) x_k
@@ -54,7 +55,9 @@ __all__ = ["MEMORY_FITS", "memory_fit_problem", "fit_rows", "basis_poles", "kern
 #: elementary-kernel grid: spacing [rad/s] up to BASIS_FINE_TO, then growing by BASIS_RATIO;
 #: damping sigma = BASIS_DAMPING x the local spacing (sigma = spacing: a sparse non-negative sum
 #: of such kernels has no ripple between them; 0.5 x 0.4 rad/s rippled by ~10 % of b33)
-BASIS_SPACING, BASIS_FINE_TO, BASIS_RATIO, BASIS_DAMPING = 0.1, 9.0, 1.06, 1.0
+#: (BASIS_RATIO 1.065 since issue 18 s. 3, was 1.06: no more memory states than before on the
+#: shipped database, whose graded omega axis made the fit use 2 more at 1.06)
+BASIS_SPACING, BASIS_FINE_TO, BASIS_RATIO, BASIS_DAMPING = 0.1, 9.0, 1.065, 1.0
 #: rows of the fit: the database samples (weight 1) and BETWEEN_POINTS points between each pair
 #: of samples on the piecewise-linear interpolant (what the frequency-domain model uses there),
 #: weight BETWEEN_WEIGHT; each row scaled by |value| + WEIGHT_FLOOR x the section's range
@@ -66,11 +69,16 @@ MEMORY_FITS = ("smooth",)
 REMOVED_MEMORY_FITS = {"resolved": "removed in issue 18: the one fit is within 1 % of the "
                                    "frequency-domain RAO at every database sample with 10-s "
                                    "kernels (docs/time_domain.md 13.3)"}
-#: weight of the row a_fit(0) + slack = zero_frequency_cap (in units of the a33 range)
-CAP_WEIGHT = 1.0
+#: weight of the row a_fit(0) + slack = zero_frequency_cap (in units of the a33 range); 0: no
+#: such row.  0.1 since issue 18 s. 3 (was 1): at 1 the cap pulled the fit 1-2 % of the RAO peak
+#: off the 2D data over the whole band; "convected" (the form that runs at speed) is stable
+#: without it at every speed, "stf" diverges at Fn 0.677 with and without it, and 0.1 fits the
+#: samples as well as no cap (docs/validation/between_samples.md; the static onset of "stf":
+#: Fn 0.517 without the cap, 0.522 at 0.1, 0.550 at 1 on the shipped database)
+CAP_WEIGHT = 0.1
 #: version of the fit (part of the key of the fits shipped in the FMU, fmu_src/fit_resource.py):
 #: raise it when the fit changes in a way its sources' hash would not show
-FIT_VERSION = "18.1"
+FIT_VERSION = "18.2"
 
 
 def basis_poles(omega_max, spacing=BASIS_SPACING):
@@ -135,9 +143,10 @@ def passive_fit(omega, a, b, poles, a_inf=None, transforms=None):
     the piecewise-linear interpolant between them (the frequency-domain model's coefficients),
     each row scaled by |value| + WEIGHT_FLOOR x the range of b and of a - a_inf.  Each b_k >= 0
     with b_k(0) = 0: the fit is passive at every w, has b(0) = 0 as the 2D b33, and (a, b) are
-    Kramers-Kronig consistent by construction.  Below the first sample the fit is not left free:
-    a_fit(0) = a_inf + sum w_k/|p_k|^2 is held below :func:`zero_frequency_cap` (one row a_fit(0)
-    + s = cap with a slack s >= 0).  ``transforms``: elementary_transforms(fit_rows(omega),
+    Kramers-Kronig consistent by construction.  Below the first sample a_fit(0) = a_inf +
+    sum w_k/|p_k|^2 is pulled (weakly: CAP_WEIGHT 0.1 since issue 18 s. 3) below
+    :func:`zero_frequency_cap` (one row a_fit(0) + s = cap with a slack s >= 0; CAP_WEIGHT 0:
+    no row, a_fit(0) is what the kernels that fit the samples give).  ``transforms``: elementary_transforms(fit_rows(omega),
     poles) when already computed.  Returns (weights (P,), a_inf, used (n_w,) bool, all True)."""
     from scipy.optimize import nnls
     w = np.asarray(omega, float)
@@ -150,16 +159,17 @@ def passive_fit(omega, a, b, poles, a_inf=None, transforms=None):
     weight = np.where(np.arange(rows.size) < w.size, 1.0, BETWEEN_WEIGHT)
     A, y, _, _ = fit_system(rows, ar, br, poles, a_inf, (np.abs(br) + WEIGHT_FLOOR * sb) / weight,
                             (np.abs(ar - ref) + WEIGHT_FLOOR * sa) / weight, sa, transforms,
-                            zero_frequency_cap(w, a, b, a_inf))
+                            zero_frequency_cap(w, a, b, a_inf) if CAP_WEIGHT > 0 else None)
     sol, _ = nnls(A, y, maxiter=50 * A.shape[1])
     return (*split_solution(sol, a_inf), np.ones(w.size, bool))
 
 
 def fit_system(w, a, b, poles, a_inf, b_scale, a_scale, cap_scale, transforms=None, cap=None):
     """The non-negative least-squares system of :func:`passive_fit`: rows b(w) / b_scale and
-    (a(w) - a_inf) / a_scale (scales: numbers or one per sample) and the row a_fit(0) + slack =
-    ``cap`` (default :func:`zero_frequency_cap` of these w, a, b) in units of ``cap_scale``;
-    columns the elementary kernels, a_inf (unless given) and the slack.  ``transforms``:
+    (a(w) - a_inf) / a_scale (scales: numbers or one per sample) and, when CAP_WEIGHT > 0, the
+    row CAP_WEIGHT (a_fit(0) + slack - ``cap``) = 0 (default :func:`zero_frequency_cap` of these
+    w, a, b) in units of ``cap_scale``; columns the elementary kernels, a_inf (unless given) and
+    the slack (always there: 0 without the cap row).  ``transforms``:
     elementary_transforms(w, poles) when already computed.  Returns (A, y, b_k, S_k)."""
     bs = np.broadcast_to(np.asarray(b_scale, float), w.shape)
     as_ = np.broadcast_to(np.asarray(a_scale, float), w.shape)
@@ -171,11 +181,12 @@ def fit_system(w, a, b, poles, a_inf, b_scale, a_scale, cap_scale, transforms=No
         col = np.concatenate((np.zeros(w.size), 1 / as_))
         A = np.concatenate((A, col[:, None]), axis=1)
         cap_row = np.append(cap_row, 1.0)
-    A = np.concatenate((np.concatenate((A, np.zeros((A.shape[0], 1))), axis=1),   # slack
-                        CAP_WEIGHT * np.append(cap_row, 1.0)[None, :] / cap_scale))
-    y = np.concatenate((b / bs, (a - a0) / as_,
-                        [CAP_WEIGHT * ((zero_frequency_cap(w, a, b, a_inf) if cap is None else cap)
-                                       - a0) / cap_scale]))
+    A = np.concatenate((A, np.zeros((A.shape[0], 1))), axis=1)                     # slack
+    y = np.concatenate((b / bs, (a - a0) / as_))
+    if CAP_WEIGHT > 0:
+        A = np.concatenate((A, CAP_WEIGHT * np.append(cap_row, 1.0)[None, :] / cap_scale))
+        y = np.append(y, CAP_WEIGHT * ((zero_frequency_cap(w, a, b, a_inf) if cap is None
+                                        else cap) - a0) / cap_scale)
     return A, y, bk, Sk
 
 

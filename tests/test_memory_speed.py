@@ -293,12 +293,13 @@ def test_static_pitch_stiffness_is_the_zero_frequency_limit_and_predicts_the_div
     (1) the stiffness equals C55 - Re Z55(w) of the form's frequency domain (radiation_impedance
     of the fit's a33, b33) at w = 1e-3 rad/s within 1e-4 of C55; (2) its sign is the sign of
     the frozen linear system's growth (eigenvalues, a second method): "stf" is refused exactly
-    where it diverges (shipped database, issue-18 fit: between Fn 0.56 and 0.57, stiffness +1.5 and
-    -183 N m/rad; 0.55 and 0.57 asserted), "convected" and
+    where it diverges (shipped database, graded axis, the fit's weak a(0) cap of issue 18 s. 3:
+    at Fn 0.522, 0.5 and 0.55 asserted; before, with the full cap on the uniform axis, between
+    0.56 and 0.57), "convected" and
     "infinite_frequency" are never refused up to the database's maximum speed."""
     db = wigley_db if which == "test" else shipped_db
     fmax = forward_speed_range(db)[1] / math.sqrt(db.g * db.length)
-    fns = sorted(set(np.round(np.linspace(0.1, fmax, 12), 3)) | {0.55, 0.56, 0.57, 0.677})
+    fns = sorted(set(np.round(np.linspace(0.1, fmax, 12), 3)) | {0.5, 0.55, 0.56, 0.57, 0.677})
     refused = []
     for fn in fns:
         for form in MEMORY_SPEED_TERMS:
@@ -331,4 +332,4 @@ def test_static_pitch_stiffness_is_the_zero_frequency_limit_and_predicts_the_div
     assert refused and all(form == "stf" for _, form in refused)
     assert (0.677, "stf") in refused
     if which == "shipped":
-        assert (0.57, "stf") in refused and (0.55, "stf") not in refused
+        assert (0.55, "stf") in refused and (0.5, "stf") not in refused

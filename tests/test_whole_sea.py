@@ -145,7 +145,8 @@ def test_example_database_covers_the_heave_resonance_sea(wigley_db, froude):
     g = default_grid(hull, n_draughts=opts["draughts"],
                      wave_frequency_range=tuple(opts["wave_frequency_range"]),
                      n_omega=opts["frequencies"], n_wavenumber=opts["wavenumbers"],
-                     max_froude_number=opts["max_froude"], n_panels=opts["panels"])
+                     max_froude_number=opts["max_froude"], n_panels=opts["panels"],
+                     omega_axis_kind=opts["omega_axis"])
     axes = dataclasses.replace(g, omega=build.extend_axis(g.omega, opts["tail_encounter_frequency"]),
                                wavenumber=build.extend_axis(g.wavenumber, opts["tail_wavenumber"]))
     U = froude * math.sqrt(wigley_db.g * wigley_db.length)
