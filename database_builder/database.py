@@ -64,13 +64,18 @@ GRADED_KNEE = 0.8
 DEFAULT_N_OMEGA = {"uniform": 40, "graded": 44}
 
 
+def check_omega_axis(kind):
+    """ValueError naming the choices unless ``kind`` is one of OMEGA_AXES."""
+    if kind not in OMEGA_AXES:
+        raise ValueError(f"omega_axis must be one of {OMEGA_AXES}, got {kind!r}")
+
+
 def omega_axis(lo, hi, n, kind="uniform", knee=None):
     """``n`` encounter frequencies from ``lo`` to ``hi`` [rad/s] (both included), spaced as
     ``kind`` (OMEGA_AXES): "graded" is uniform in s(w) = w below ``knee`` and in
     s(w) = knee (1 + ln(w / knee)) above it (continuous, with its slope), so that the spacing
     grows like w / knee there; no knee (or one above ``hi``): uniform."""
-    if kind not in OMEGA_AXES:
-        raise ValueError(f"omega_axis must be one of {OMEGA_AXES}, got {kind!r}")
+    check_omega_axis(kind)
     if n < 2 or not (0 < lo < hi):
         raise ValueError(f"an omega axis needs n >= 2 and 0 < lo < hi, got {n}, {lo}, {hi}")
     if kind == "uniform" or knee is None or knee >= hi:
@@ -98,8 +103,7 @@ def default_grid(hull: Hull, n_draughts=12, wave_frequency_range=(1.5, 7.5), n_o
     w0_min, w0_max = (float(v) for v in wave_frequency_range)
     if not (0 < w0_min < w0_max):
         raise ValueError(f"wave_frequency_range must be 0 < min < max, got {wave_frequency_range}")
-    if omega_axis_kind not in OMEGA_AXES:
-        raise ValueError(f"omega_axis must be one of {OMEGA_AXES}, got {omega_axis_kind!r}")
+    check_omega_axis(omega_axis_kind)
     if n_omega is None:
         n_omega = DEFAULT_N_OMEGA[omega_axis_kind]
     if n_draughts < 4 or n_omega < 2 or n_wavenumber < 2:
