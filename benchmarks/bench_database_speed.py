@@ -3,6 +3,7 @@ the speed work of issue 21, alternately in the same run, and the profile of its 
 
     python benchmarks/bench_database_speed.py [--runs 3] [--baseline 00885c8]
     python benchmarks/bench_database_speed.py --profile [--sample 4]
+    python benchmarks/bench_database_speed.py --tasks [--runs 3] [--baseline 97eb7ce]
 
 Timing: each run builds the database of examples/wigley_catamaran.toml on build.py's grid
 (``build.build_or_reuse_database`` with the cache off, so including the NetCDF write) in a
@@ -13,6 +14,10 @@ time of the subprocess and its workers (user + system; on a loaded machine the w
 grows with the load, the CPU time much less).  Then every variable of the two databases of the
 last run is compared: the largest |after - before| / max |before| per variable and whether the
 arrays are identical to the last bit.
+
+``--tasks``: CPU per section task (one process, BLAS on one thread as in the workers): 9
+tasks of the example grid (3 stations x 3 draughts), the minimum of 3 solves each, baseline and
+this checkout alternating in fresh subprocesses, the median over the runs.
 
 ``--profile [--root DIR]``: where the time of a build goes, in one process (no pool; BLAS on one thread like
 the workers), CPU time: the sections solved (the distinct section x draught tasks) split into
@@ -101,6 +106,68 @@ def compare(path_after, path_before):
     finally:
         a.close()
         b.close()
+
+
+_TASK_SNIPPET = """
+import dataclasses, json, sys, time
+root = sys.argv[1]
+sys.path.insert(0, root)
+from threadpoolctl import threadpool_limits
+threadpool_limits(1)
+import build
+from database_builder import database as D
+from database_builder.expint import _tables
+from database_builder.hull import is_zero_beam, load_hull
+D._keep_freed_memory() if hasattr(D, "_keep_freed_memory") else None
+_tables()
+hull = load_hull(build.DEFAULT_HULL)
+o = build.grid_options(build.parse_args([]))
+g = D.default_grid(hull, n_draughts=o["draughts"], n_omega=o["frequencies"],
+                   n_wavenumber=o["wavenumbers"], n_panels=o["panels"])
+g = dataclasses.replace(g, omega=build.extend_axis(g.omega, o["tail_encounter_frequency"]),
+                        wavenumber=build.extend_axis(g.wavenumber, o["tail_wavenumber"]))
+sts = [s for s in hull.stations if not is_zero_beam(s)]
+n = g.draught.size
+tasks = [(sts[i], g.draught[j]) for i in (2, len(sts) // 2, len(sts) - 3)
+         for j in (1, n // 2, n - 1)]
+best = []
+for st, d in tasks:
+    args = (st.y, st.z, d, hull.separation, g.omega, g.wavenumber, hull.rho, hull.g,
+            g.n_panels, g.gap_damping)
+    ts = []
+    for _ in range(int(sys.argv[2])):
+        t = time.process_time()
+        D._solve_task(args)
+        ts.append(time.process_time() - t)
+    best.append(min(ts))
+print(json.dumps(best))
+"""
+
+
+def run_tasks(runs, baseline, repeats=3):
+    """CPU per task, one thread, one process: 9 tasks of the example grid (3 stations x 3
+    draughts), the minimum of `repeats` solves each, baseline and this checkout alternating in
+    fresh subprocesses `runs` times; the medians over the runs of the mean per task."""
+    import json
+    with tempfile.TemporaryDirectory() as tmp:
+        base_root = Path(tmp) / "baseline"
+        extract_baseline(baseline, base_root)
+        res = {"before": [], "after": []}
+        for _ in range(runs):
+            for label, root in (("before", base_root), ("after", ROOT)):
+                r = subprocess.run([sys.executable, "-c", _TASK_SNIPPET, str(root),
+                                    str(repeats)], env=dict(os.environ, PYTHONPATH=str(root)),
+                                   capture_output=True, text=True, check=True, cwd=str(root))
+                res[label].append(json.loads(r.stdout.strip().splitlines()[-1]))
+        med = {}
+        for label, runs_ in res.items():
+            means = [1e3 * statistics.mean(r) for r in runs_]
+            med[label] = statistics.median(means)
+            print(f"{label} ({baseline if label == 'before' else 'this checkout'}): CPU per "
+                  f"task, mean of 9 tasks, median of {len(runs_)} runs {med[label]:6.1f} ms "
+                  f"(runs: {', '.join(format(m, '.1f') for m in means)})")
+        print(f"ratio after / before: {med['after'] / med['before']:.3f} "
+              f"({100 * (1 - med['after'] / med['before']):.1f} % less CPU per task)")
 
 
 def run_timing(runs, baseline):
@@ -284,12 +351,17 @@ def main():
     p.add_argument("--runs", type=int, default=3)
     p.add_argument("--baseline", default="00885c8", help="git commit of the 'before' builder")
     p.add_argument("--profile", action="store_true")
+    p.add_argument("--tasks", action="store_true",
+                   help="CPU per task (one thread, one process), baseline and this checkout "
+                        "alternating --runs times")
     p.add_argument("--sample", type=int, default=4, help="cProfile every n-th task")
     p.add_argument("--root", default=str(ROOT),
                    help="--profile: the checkout to profile (e.g. an extracted baseline)")
     a = p.parse_args()
     if a.profile:
         run_profile(a.sample, Path(a.root))
+    elif a.tasks:
+        run_tasks(a.runs, a.baseline)
     else:
         run_timing(a.runs, a.baseline)
 

@@ -85,62 +85,111 @@ def _exp_separable(K, fy, fz, node_y, node_z):
     return e
 
 
-def _wave_set(K, fy, fz, node_y, node_z, ia, ib):
-    """K·∫Q ds and K·∫e^{Kw} ds (dQ, dE, shape (F, M, N)) of one set of panels (eqs. G1-G3), the
-    sign of y − ξ per field point and panel (0 where a panel is split at y = ξ) and, for the
-    split entries (i_f, j_p), the y-parts of their two pieces (∂/∂y needs the sign per piece).
-    K: (F, 1, 1); fy, fz: (M, 1)."""
-    ay, az, by, bz = node_y[ia], node_z[ia], node_y[ib], node_z[ib]
-    L = np.hypot(by - ay, bz - az)
-    ty, tz = (by - ay) / L, (bz - az) / L
+class _SetGeometry:
+    """One set of panels seen from the field points: the panel directions, the sign of y − ξ per
+    field point and panel, ds/dw on each, and the entries (i_f, j_p) whose panel is split at
+    y = ξ (w(s) is linear on each piece only). K: (F, 1, 1); fy, fz: (M, 1)."""
 
-    w_nodes = (fz + node_z[None, :]) + 1j * np.abs(fy - node_y[None, :])     # (M, Nn)
-    Kw = K * w_nodes
-    P_nodes = exp_e1_plus_log(Kw)
-    E_nodes = _exp_separable(K, fy, fz, node_y, node_z)
-    # panels joining consecutive nodes (as panel_section makes them): differences chain by chain
-    chain = ib.size > 0 and np.array_equal(ib, ia + 1)
+    def __init__(self, fy, fz, node_y, node_z, ia, ib):
+        ay, az, by, bz = node_y[ia], node_z[ia], node_y[ib], node_z[ib]
+        L = np.hypot(by - ay, bz - az)
+        self.ty, self.tz = (by - ay) / L, (bz - az) / L
+        self.az, self.bz = az, bz
+        self.ia, self.ib = ia, ib
+        self.ya, self.yb = fy - ay[None, :], fy - by[None, :]   # y − ξ at both ends, (M, N)
+        split = self.ya * self.yb < 0
+        # sign of y − ξ on the panel (split panels are redone; 1 there avoids a 0/0)
+        self.sgn = np.where(split, 1.0, np.sign(fy - 0.5 * (ay + by)[None, :]))
+        self.inv = 1.0 / (self.tz[None, :] - 1j * self.sgn * self.ty[None, :])   # ds/dw
+        self.i_f, self.j_p = np.nonzero(split)
 
-    def pieces(P0, P1, E0, E1_, sgn, tyy, tzz):
-        """K·∫Q ds and K·∫e^{Kw} ds over a piece where y − ξ has the sign sgn."""
-        inv = 1.0 / (tzz - 1j * sgn * tyy)        # ds/dw; never 0 for a panel of finite length
-        return (P1 - P0) * inv, (E1_ - E0) * inv
-
-    ya, yb = fy - ay[None, :], fy - by[None, :]          # y − ξ at both ends, (M, N)
-    split = ya * yb < 0
-    # sign of y − ξ on the panel (split panels are redone below; 1 there avoids a 0/0)
-    sgn = np.where(split, 1.0, np.sign(fy - 0.5 * (ay + by)[None, :]))
-    inv = 1.0 / (tz[None, :] - 1j * sgn * ty[None, :])
-    if chain:
-        dQ = np.empty(K.shape[:1] + ya.shape, dtype=complex)
-        dE = np.empty_like(dQ)
-        starts = np.flatnonzero(np.diff(ia, prepend=ia[0] - 2) != 1)
-        for j0, j1 in zip(starts, np.append(starts[1:], ia.size)):
-            a, b = ia[j0], ia[j1 - 1] + 1
-            np.subtract(P_nodes[:, :, a + 1:b + 1], P_nodes[:, :, a:b], out=dQ[:, :, j0:j1])
-            np.subtract(E_nodes[:, :, a + 1:b + 1], E_nodes[:, :, a:b], out=dE[:, :, j0:j1])
-    else:
-        dQ = P_nodes[:, :, ib] - P_nodes[:, :, ia]
-        dE = E_nodes[:, :, ib] - E_nodes[:, :, ia]
-    dQ *= inv
-    dE *= inv
-    i_f, j_p = np.nonzero(split)
-    y_part = None
-    if i_f.size:
-        # where y − ξ changes sign on the panel: a→m and m→b with m on y = ξ (w real there)
-        tau = ya[i_f, j_p] / (ya[i_f, j_p] - yb[i_f, j_p])
-        mz = az[j_p] + tau * (bz[j_p] - az[j_p])
+    def split_pieces(self, K, fz, P_nodes, E_nodes):
+        """K·∫Q ds and K·∫e^{Kw} ds (F, S) over the pieces a→m and m→b of the split entries,
+        m on y = ξ (w real there), and the sign s_a of y − ξ on the first piece."""
+        i_f, j_p = self.i_f, self.j_p
+        ia, ib, ty, tz = self.ia, self.ib, self.ty[j_p], self.tz[j_p]
+        tau = self.ya[i_f, j_p] / (self.ya[i_f, j_p] - self.yb[i_f, j_p])
+        mz = self.az[j_p] + tau * (self.bz[j_p] - self.az[j_p])
         w_m = (fz[i_f, 0] + mz).astype(complex)
         Km = K[:, :, 0]
         Pm, Em = exp_e1_plus_log(Km * w_m[None, :]), np.exp(Km * w_m[None, :])
         Pa, Pb = P_nodes[:, i_f, ia[j_p]], P_nodes[:, i_f, ib[j_p]]
         Ea, Eb = E_nodes[:, i_f, ia[j_p]], E_nodes[:, i_f, ib[j_p]]
-        s_a = np.sign(ya[i_f, j_p])
-        q1, e1 = pieces(Pa, Pm, Ea, Em, s_a, ty[j_p], tz[j_p])
-        q2, e2 = pieces(Pm, Pb, Em, Eb, -s_a, ty[j_p], tz[j_p])
-        dQ[:, i_f, j_p] = q1 + q2
-        dE[:, i_f, j_p] = e1 + e2
-        y_part = (s_a * (q1.imag + np.pi * e1) - s_a * (q2.imag + np.pi * e2))
+        s_a = np.sign(self.ya[i_f, j_p])
+
+        def pieces(P0, P1, E0, E1_, sgn):
+            """K·∫Q ds and K·∫e^{Kw} ds over a piece where y − ξ has the sign sgn."""
+            inv = 1.0 / (tz - 1j * sgn * ty)        # ds/dw; never 0 for a panel of finite length
+            return (P1 - P0) * inv, (E1_ - E0) * inv
+
+        q1, e1 = pieces(Pa, Pm, Ea, Em, s_a)
+        q2, e2 = pieces(Pm, Pb, Em, Eb, -s_a)
+        # the pieces' sums, and ∂/∂y with the sign per piece (eq. G3)
+        return q1 + q2, e1 + e2, s_a * (q1.imag + np.pi * e1) - s_a * (q2.imag + np.pi * e2)
+
+
+def _node_values(K, fy, fz, node_y, node_z):
+    """P(Kw) and e^{Kw} (F, M, Nn) for every field point and node, w = (z + η) + i|y − ξ|."""
+    w_nodes = (fz + node_z[None, :]) + 1j * np.abs(fy - node_y[None, :])     # (M, Nn)
+    return exp_e1_plus_log(K * w_nodes), _exp_separable(K, fy, fz, node_y, node_z)
+
+
+def _chain(node_y, node_z, ia, ib):
+    """The panels as one chain of nodes when each panel starts where the one before it ends
+    (the body, lid and gap chains of panel_section meet at the waterline nodes, which are
+    stored twice with the same coordinates): (node_y, node_z, ia, ib) with N + 1 nodes and panel
+    j from node j to node j + 1; otherwise the arguments unchanged. The special functions then
+    come once per field point and distinct node, in the layout of `_node_differences`."""
+    if ia.size == 0 or np.array_equal(ib, np.arange(1, ia.size + 1)) and ia[0] == 0:
+        return node_y, node_z, ia, ib
+    if not (np.array_equal(node_y[ia[1:]], node_y[ib[:-1]])
+            and np.array_equal(node_z[ia[1:]], node_z[ib[:-1]])):
+        return node_y, node_z, ia, ib
+    nodes = np.concatenate([ia[:1], ib])
+    a = np.arange(ia.size)
+    return node_y[nodes], node_z[nodes], a, a + 1
+
+
+def _node_differences(X, ia, ib):
+    """(D, cols) with D[..., cols[j]] = X[..., ib[j]] − X[..., ia[j]] for every panel j, D
+    C-contiguous. Panels joining consecutive nodes (ib = ia + 1, as `_chain` makes them): one
+    contiguous pass over the flattened X, D in X's layout, column ia[j] (the columns at chain
+    ends hold differences across chains or rows, unused); otherwise gathered, cols = 0 … N−1."""
+    if ib.size and np.array_equal(ib, ia + 1):
+        D = np.empty_like(X)
+        flat, dflat = X.reshape(-1), D.reshape(-1)
+        np.subtract(flat[1:], flat[:-1], out=dflat[:-1])
+        dflat[-1] = 0.0
+        return D, ia
+    return np.take(X, ib, axis=-1) - np.take(X, ia, axis=-1), np.arange(ia.size)
+
+
+def _columns(X, cols):
+    """X[..., cols] (a view when cols is a range)."""
+    if cols.size and np.array_equal(cols, np.arange(cols[0], cols[0] + cols.size)):
+        return X[..., cols[0]:cols[0] + cols.size]
+    return np.take(X, cols, axis=-1)
+
+
+def _wave_set(K, fy, fz, node_y, node_z, ia, ib):
+    """K·∫Q ds and K·∫e^{Kw} ds (dQ, dE, shape (F, M, N)) of one set of panels (eqs. G1-G3), the
+    sign of y − ξ per field point and panel (0 where a panel is split at y = ξ) and, for the
+    split entries (i_f, j_p), the y-parts of their two pieces (∂/∂y needs the sign per piece).
+    K: (F, 1, 1); fy, fz: (M, 1)."""
+    node_y, node_z, ia, ib = _chain(node_y, node_z, ia, ib)
+    geo = _SetGeometry(fy, fz, node_y, node_z, ia, ib)
+    P_nodes, E_nodes = _node_values(K, fy, fz, node_y, node_z)
+    dQ, cols = _node_differences(P_nodes, ia, ib)
+    dE, _ = _node_differences(E_nodes, ia, ib)
+    dQ = _columns(dQ, cols) * geo.inv
+    dE = _columns(dE, cols) * geo.inv
+    i_f, j_p = geo.i_f, geo.j_p
+    sgn = geo.sgn
+    y_part = None
+    if i_f.size:
+        q, e, y_part = geo.split_pieces(K, fz, P_nodes, E_nodes)
+        dQ[:, i_f, j_p] = q
+        dE[:, i_f, j_p] = e
         sgn[i_f, j_p] = 0.0
     return dQ, dE, sgn, (i_f, j_p, y_part)
 
@@ -172,34 +221,72 @@ def wave_panel_integrals(K, fy, fz, node_y, node_z, ia, ib, with_gradient=True):
 
 def add_wave_influence(pot, dn, K, fy, fz, ny, nz, sources):
     """Add the wave parts of `wave_panel_integrals` of several sets of panels (a section and its
-    mirror image), set after set, to the potential matrix pot (F, M, N) and, for the first
-    Nb = dn.shape[1] field points (the body rows, normals (ny, nz)), to the normal-derivative
-    matrix dn (F, Nb, N), in place: pot += I_w, dn += ny J_y + nz J_z (eqs. G1-G3), the same
-    operations in the same order as summing `wave_panel_integrals` set by set, so the sums are
-    identical to the last bit.  sources: a sequence of (node_y, node_z, ia, ib)."""
+    mirror image) to the potential matrix pot (F, M, N) and, for the first Nb = dn.shape[1]
+    field points (the body rows, normals (ny, nz)), to the normal-derivative matrix dn
+    (F, Nb, N), in place: pot += Σ I_w, dn += Σ (ny J_y + nz J_z) (eqs. G1-G3).
+
+    The same sums as `wave_panel_integrals` gives, regrouped (round-off level): with
+    ΔP = P(Kw_b) − P(Kw_a), ΔE = e^{Kw_b} − e^{Kw_a} and ds/dw = 1/(t_z − i s t_y) per field point
+    and panel (s = sgn(y − ξ)), J_z = Re(ΔP γ) + ΔE δ and ny J_y + nz J_z = Re(ΔP α) + ΔE β with
+    the frequency-independent factors γ = −2 ds/dw, δ = −2πi ds/dw, α = −2 (nz + i s ny) ds/dw,
+    β = 2π (s ny − i nz) ds/dw; the panels split at y = ξ are overwritten with their two pieces;
+    I_w = J_z/K once for the sum over the sets. sources: a sequence of (node_y, node_z, ia, ib)."""
     K = np.asarray(K, dtype=float)[:, None, None]
     fy = np.asarray(fy, dtype=float)[:, None]
     fz = np.asarray(fz, dtype=float)[:, None]
     nb = dn.shape[1]
-    ny = np.asarray(ny, dtype=float)[None, :nb, None]
-    nz = np.asarray(nz, dtype=float)[None, :nb, None]
+    nyb = np.asarray(ny, dtype=float)[:nb, None]
+    nzb = np.asarray(nz, dtype=float)[:nb, None]
+    acc = []                        # [cols, Σ J_z, Σ (ny J_y + nz J_z)] per column layout
+    for node_y, node_z, ia, ib in sources:
+        node_y, node_z, ia, ib = _chain(node_y, node_z, ia, ib)
+        geo = _SetGeometry(fy, fz, node_y, node_z, ia, ib)
+        P_nodes, E_nodes = _node_values(K, fy, fz, node_y, node_z)
+        split = geo.i_f.size > 0
+        if split:
+            q, e, y_part = geo.split_pieces(K, fz, P_nodes, E_nodes)
+        dP, cols = _node_differences(P_nodes, ia, ib)
+        del P_nodes
+        dE, _ = _node_differences(E_nodes, ia, ib)
+        del E_nodes
+        width = dP.shape[-1]
+
+        def padded(x):
+            """(R, N) factors in the columns of dP (zero in the unused columns)."""
+            out = np.zeros((x.shape[0], width), dtype=complex)
+            out[:, cols] = x
+            return out
+
+        inv, s = geo.inv, geo.sgn
+        alpha = padded(-2.0 * inv[:nb] * (nzb + 1j * (s[:nb] * nyb)))     # eqs. (G2), (G3)
+        beta = padded(2.0 * np.pi * inv[:nb] * (s[:nb] * nyb - 1j * nzb))
+        gamma = padded(-2.0 * inv)                                         # eq. (G2)
+        delta = padded(-2j * np.pi * inv)
+        t_dn = dE[:, :nb] * beta
+        t = dP[:, :nb] * alpha
+        t_dn.real += t.real
+        del t
+        dE *= delta
+        dP *= gamma
+        dE.real += dP.real                                                  # J_z
+        del dP
+        if split:                   # the split panels: their two pieces (eqs. G2, G3)
+            i_f, c = geo.i_f, cols[geo.j_p]
+            j_z = -2.0 * q.real - 2j * np.pi * e
+            dE[:, i_f, c] = j_z
+            body = i_f < nb
+            t_dn[:, i_f[body], c[body]] = ((2.0 * y_part[:, body]) * nyb[i_f[body], 0]
+                                           + nzb[i_f[body], 0] * j_z[:, body])
+        if acc and acc[-1][0].shape == cols.shape and np.array_equal(acc[-1][0], cols) \
+                and acc[-1][1].shape == dE.shape:
+            acc[-1][1] += dE
+            acc[-1][2] += t_dn
+        else:
+            acc.append([cols, dE, t_dn])
     # 1/K as a real factor on the (real, imaginary) pairs: what numpy's complex division by the
     # real K (as K + 0i) computes, (a + 0·b)/K ... = a·(1/K), without its complex-division loop
     inv_K = (1.0 / K)[..., None]
-    for node_y, node_z, ia, ib in sources:
-        dQ, dE, sgn, (i_f, j_p, y_part) = _wave_set(K, fy, fz, node_y, node_z, ia, ib)
-        j_y = dE[:, :nb] * np.pi                                             # eq. (G3)
-        j_y += dQ.imag[:, :nb]
-        # 2 sgn ny in one factor: the factor 2 sgn (±2 or 0) is exact, so (x·2sgn)·ny = x·(2sgn·ny)
-        j_y *= (2.0 * sgn[:nb]) * ny[0]
-        if i_f.size:
-            body = i_f < nb
-            j_y[:, i_f[body], j_p[body]] = (2.0 * y_part[:, body]) * ny[0, i_f[body], 0]
-        dE *= -2j * np.pi                                                    # eq. (G2): J_z
-        dE.real -= 2.0 * dQ.real        # = dE + (−2 Re dQ): the imaginary part gains + 0 there
-        del dQ
-        dn += j_y
-        del j_y
-        dn += nz * dE[:, :nb]
-        dE.view(float).reshape(dE.shape + (2,))[...] *= inv_K                # I_w = J_z / K
-        pot += dE
+    for cols, j_z, j_n in acc:
+        j_z.view(float).reshape(j_z.shape + (2,))[...] *= inv_K                # I_w = J_z / K
+        pot += _columns(j_z, cols)
+        dn += _columns(j_n, cols)

@@ -49,6 +49,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from scipy.linalg.lapack import zgetrf as _zgetrf, zgetrs as _zgetrs
+
 from .green import log_panel_integrals, add_wave_influence, wave_panel_integrals
 from .hull import Station, contour_problem, gap_damping_problem, wetted_contour
 
@@ -430,22 +432,15 @@ def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_
     omega0 = np.sqrt(g * wavenumber)
     rhs_d = (1j * omega0[:, None] * e_k * nz[None, :]).T       # (nb, Nk), body rows only
     weight = 2.0 * L * nz                                     # both halves of the section
-    # One batched solve of the heave problem A σ3 = n_z and the adjoint problem Aᵀλ = Φ_bᵀ w:
-    # f_D = −iρω w·(Φ_b σ7) = −iρω λ·v7 for every wave number, two factorizations with one
-    # right-hand side each instead of one with 1 + Nk (the same forces, rounded differently:
+    # The heave problem A σ3 = n_z and the adjoint problem Aᵀλ = Φ_bᵀ w from one LU
+    # factorization per frequency: f_D = −iρω w·(Φ_b σ7) = −iρω λ·v7 for every wave number (the
+    # same forces as one solve with 1 + Nk right-hand sides, rounded differently:
     # docs/database.md, "Conditioning")
-    F, n = omega.size, panels.n
-    lhs = np.empty((2 * F, n, n), dtype=complex)
-    lhs[:F] = A
-    lhs[F:] = A.transpose(0, 2, 1)
-    b = np.zeros((2 * F, n, 1), dtype=complex)
-    b[:F, :nb, 0] = nz
-    b[F:, :, 0] = weight @ pot[:, :nb]
-    x = np.linalg.solve(lhs, b)
-    sigma = x[:F]                                             # (F, N, 1): the heave sources
+    sigma, lam = _solve_with_adjoint(A, nz, weight @ pot[:, :nb])
+    sigma = sigma[:, :, None]                                 # (F, N, 1): the heave sources
     phi3 = (pot[:, :nb] @ sigma)[:, :, 0]                    # heave potential on the body
     c3 = -rho * phi3 @ weight
-    f_d = -1j * rho * omega[:, None] * (x[F:, :nb, 0] @ rhs_d)
+    f_d = -1j * rho * omega[:, None] * (lam[:, :nb] @ rhs_d)
     # Haskind/STF through the heave potential: ∫φ7 n_z = −∫φ3 ∂φ0/∂n = iω0 ∫φ3 e^{kz} n_z
     f_d_h = rho * omega[:, None] * omega0[None, :] * np.einsum("fi,ki->fk", phi3,
                                                               e_k * weight[None, :])
@@ -461,6 +456,25 @@ def _solve_once(y, z, draught, separation, omega, wavenumber, rho, g, n_body, n_
         dissipated = np.zeros(omega.size)
     return SectionResult(omega, wavenumber, c3.real, omega * c3.imag, f_fk, f_d, f_d_h, ff,
                          infinite_frequency_added_mass(inf, rho), panels, dissipated)
+
+
+def _solve_with_adjoint(A, b, c):
+    """x (F, N) with A x = b (b on the first rows, zero below) and λ (F, N) with Aᵀλ = c, for
+    each of the F matrices A (F, N, N), from one LU factorization per matrix (LAPACK getrf, then
+    getrs untransposed and transposed). A is overwritten. numpy.linalg.LinAlgError for a
+    singular matrix, as numpy.linalg.solve."""
+    F, n = A.shape[:2]
+    x = np.zeros((F, n), dtype=A.dtype)
+    x[:, :np.shape(b)[-1]] = b
+    lam = np.array(c, dtype=A.dtype)
+    for f in range(F):
+        # A[f] is C-ordered, i.e. Aᵀ in Fortran order: factor Aᵀ = P L U in place, no copy
+        lu, piv, info = _zgetrf(A[f].T, overwrite_a=1)
+        if info > 0:
+            raise np.linalg.LinAlgError("Singular matrix")
+        x[f] = _zgetrs(lu, piv, x[f], trans=1, overwrite_b=1)[0]    # (Aᵀ)ᵀ x = b
+        lam[f] = _zgetrs(lu, piv, lam[f], trans=0, overwrite_b=1)[0]  # Aᵀ λ = c
+    return x, lam
 
 
 def far_field_damping(inf: _Influence, sigma, K, omega, rho):
