@@ -16,8 +16,9 @@ last run is compared: the largest |after - before| / max |before| per variable a
 arrays are identical to the last bit.
 
 ``--tasks``: CPU per section task (one process, BLAS on one thread as in the workers): 9
-tasks of the example grid (3 stations x 3 draughts), the minimum of 3 solves each, baseline and
-this checkout alternating in fresh subprocesses, the median over the runs.
+tasks of the example grid (3 stations x 3 draughts), each solved --runs times by the baseline's
+builder and this checkout's alternately (both imported in the one process), the minimum per
+task of each.
 
 ``--profile [--root DIR]``: where the time of a build goes, in one process (no pool; BLAS on one thread like
 the workers), CPU time: the sections solved (the distinct section x draught tasks) split into
@@ -108,66 +109,56 @@ def compare(path_after, path_before):
         b.close()
 
 
-_TASK_SNIPPET = """
-import dataclasses, json, sys, time
-root = sys.argv[1]
-sys.path.insert(0, root)
-from threadpoolctl import threadpool_limits
-threadpool_limits(1)
-import build
-from database_builder import database as D
-from database_builder.expint import _tables
-from database_builder.hull import is_zero_beam, load_hull
-D._keep_freed_memory() if hasattr(D, "_keep_freed_memory") else None
-_tables()
-hull = load_hull(build.DEFAULT_HULL)
-o = build.grid_options(build.parse_args([]))
-g = D.default_grid(hull, n_draughts=o["draughts"], n_omega=o["frequencies"],
-                   n_wavenumber=o["wavenumbers"], n_panels=o["panels"])
-g = dataclasses.replace(g, omega=build.extend_axis(g.omega, o["tail_encounter_frequency"]),
-                        wavenumber=build.extend_axis(g.wavenumber, o["tail_wavenumber"]))
-sts = [s for s in hull.stations if not is_zero_beam(s)]
-n = g.draught.size
-tasks = [(sts[i], g.draught[j]) for i in (2, len(sts) // 2, len(sts) - 3)
-         for j in (1, n // 2, n - 1)]
-best = []
-for st, d in tasks:
-    args = (st.y, st.z, d, hull.separation, g.omega, g.wavenumber, hull.rho, hull.g,
-            g.n_panels, g.gap_damping)
-    ts = []
-    for _ in range(int(sys.argv[2])):
-        t = time.process_time()
-        D._solve_task(args)
-        ts.append(time.process_time() - t)
-    best.append(min(ts))
-print(json.dumps(best))
-"""
-
-
-def run_tasks(runs, baseline, repeats=3):
+def run_tasks(runs, baseline):
     """CPU per task, one thread, one process: 9 tasks of the example grid (3 stations x 3
-    draughts), the minimum of `repeats` solves each, baseline and this checkout alternating in
-    fresh subprocesses `runs` times; the medians over the runs of the mean per task."""
-    import json
+    draughts) solved by the baseline's builder (its database_builder/ imported as the package
+    ``database_builder_baseline``) and by this checkout's, alternately, `runs` times each; the
+    minimum per task of each (robust against the other jobs' bursts), summed."""
+    import importlib
+    import shutil
+    sys.path.insert(0, str(ROOT))
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(1)
+    import build
+    from database_builder import database as D_new
+    from database_builder.hull import is_zero_beam, load_hull
     with tempfile.TemporaryDirectory() as tmp:
-        base_root = Path(tmp) / "baseline"
-        extract_baseline(baseline, base_root)
-        res = {"before": [], "after": []}
-        for _ in range(runs):
-            for label, root in (("before", base_root), ("after", ROOT)):
-                r = subprocess.run([sys.executable, "-c", _TASK_SNIPPET, str(root),
-                                    str(repeats)], env=dict(os.environ, PYTHONPATH=str(root)),
-                                   capture_output=True, text=True, check=True, cwd=str(root))
-                res[label].append(json.loads(r.stdout.strip().splitlines()[-1]))
-        med = {}
-        for label, runs_ in res.items():
-            means = [1e3 * statistics.mean(r) for r in runs_]
-            med[label] = statistics.median(means)
-            print(f"{label} ({baseline if label == 'before' else 'this checkout'}): CPU per "
-                  f"task, mean of 9 tasks, median of {len(runs_)} runs {med[label]:6.1f} ms "
-                  f"(runs: {', '.join(format(m, '.1f') for m in means)})")
-        print(f"ratio after / before: {med['after'] / med['before']:.3f} "
-              f"({100 * (1 - med['after'] / med['before']):.1f} % less CPU per task)")
+        extract_baseline(baseline, Path(tmp) / "x")
+        shutil.move(Path(tmp) / "x" / "database_builder", Path(tmp) / "database_builder_baseline")
+        sys.path.insert(0, tmp)
+        D_old = importlib.import_module("database_builder_baseline.database")
+        for D in (D_old, D_new):
+            getattr(D, "_keep_freed_memory", lambda: None)()
+            importlib.import_module(D.__package__ + ".expint")._tables()
+        hull = load_hull(build.DEFAULT_HULL)
+        o = build.grid_options(build.parse_args([]))
+        g = D_new.default_grid(hull, n_draughts=o["draughts"], n_omega=o["frequencies"],
+                               n_wavenumber=o["wavenumbers"], n_panels=o["panels"])
+        g = dataclasses.replace(g, omega=build.extend_axis(g.omega,
+                                                           o["tail_encounter_frequency"]),
+                                wavenumber=build.extend_axis(g.wavenumber, o["tail_wavenumber"]))
+        sts = [s for s in hull.stations if not is_zero_beam(s)]
+        n = g.draught.size
+        best = {"before": [], "after": []}
+        for i in (2, len(sts) // 2, len(sts) - 3):
+            for j in (1, n // 2, n - 1):
+                st = sts[i]
+                args = (st.y, st.z, g.draught[j], hull.separation, g.omega, g.wavenumber,
+                        hull.rho, hull.g, g.n_panels, g.gap_damping)
+                ts = {"before": [], "after": []}
+                for _ in range(runs):
+                    for label, D in (("before", D_old), ("after", D_new)):
+                        t = time.process_time()
+                        D._solve_task(args)
+                        ts[label].append(time.process_time() - t)
+                for label in ts:
+                    best[label].append(min(ts[label]))
+    tb, ta = (1e3 * statistics.mean(best[k]) for k in ("before", "after"))
+    print(f"CPU per task (mean over 9 tasks of the minimum of {runs} alternating solves each, "
+          f"one thread): before ({baseline}) {tb:.1f} ms, after (this checkout) {ta:.1f} ms; "
+          f"after / before {ta / tb:.3f} ({100 * (1 - ta / tb):.1f} % less)")
+    print("  per task, before / after ms: " + ", ".join(
+        f"{1e3 * b:.0f}/{1e3 * a:.0f}" for b, a in zip(best["before"], best["after"])))
 
 
 def run_timing(runs, baseline):

@@ -72,14 +72,20 @@ def log_panel_integrals(fy, fz, ay, az, by, bz):
 # ---------------------------------------------------------------------------------------------
 # wave-part panel integrals (frequency dependent)
 # ---------------------------------------------------------------------------------------------
-def _exp_separable(K, fy, fz, node_y, node_z):
-    """e^{Kw} (F, M, Nn), w = (z + η) + i|y − ξ|, as e^{K(z+iy)} e^{K(η−iξ)}, conjugated where
-    y < ξ: one complex product per element instead of a complex exp (2 exps of (F, M) and
-    (F, Nn)). The phase is rounded as K·y and K·ξ separately (ε·K·(|y| + |ξ|) instead of
-    ε·K·|y − ξ|), a round-off-level change (docs/database.md, "Conditioning").
-    K: (F, 1, 1); fy, fz: (M, 1)."""
+def _exp_factors(K, fy, fz, node_y, node_z):
+    """The factors of e^{Kw} = e^{K(z+iy)} e^{K(η−iξ)} (conjugated where y < ξ): a (F, M, 1) of
+    the field points and b (F, 1, Nn) of the nodes. The phase is rounded as K·y and K·ξ
+    separately (ε·K·(|y| + |ξ|) instead of ε·K·|y − ξ|), a round-off-level change
+    (docs/database.md, "Conditioning"). K: (F, 1, 1); fy, fz: (M, 1)."""
     a = np.exp(K * (fz + 1j * fy))                                  # (F, M, 1)
     b = np.exp(K * (node_z[None, :] - 1j * node_y[None, :]))        # (F, 1, Nn)
+    return a, b
+
+
+def _exp_separable(K, fy, fz, node_y, node_z):
+    """e^{Kw} (F, M, Nn), w = (z + η) + i|y − ξ|, from `_exp_factors`: one complex product per
+    element instead of a complex exp. K: (F, 1, 1); fy, fz: (M, 1)."""
+    a, b = _exp_factors(K, fy, fz, node_y, node_z)
     e = a * b
     e.imag *= np.where(fy >= node_y[None, :], 1.0, -1.0)            # e^{iK|y−ξ|}
     return e
@@ -105,7 +111,8 @@ class _SetGeometry:
 
     def split_pieces(self, K, fz, P_nodes, E_nodes):
         """K·∫Q ds and K·∫e^{Kw} ds (F, S) over the pieces a→m and m→b of the split entries,
-        m on y = ξ (w real there), and the sign s_a of y − ξ on the first piece."""
+        m on y = ξ (w real there), and the sign s_a of y − ξ on the first piece. E_nodes: e^{Kw}
+        (F, M, Nn), or a function (i_f, nodes) -> e^{Kw} (F, S) at those entries."""
         i_f, j_p = self.i_f, self.j_p
         ia, ib, ty, tz = self.ia, self.ib, self.ty[j_p], self.tz[j_p]
         tau = self.ya[i_f, j_p] / (self.ya[i_f, j_p] - self.yb[i_f, j_p])
@@ -114,7 +121,10 @@ class _SetGeometry:
         Km = K[:, :, 0]
         Pm, Em = exp_e1_plus_log(Km * w_m[None, :]), np.exp(Km * w_m[None, :])
         Pa, Pb = P_nodes[:, i_f, ia[j_p]], P_nodes[:, i_f, ib[j_p]]
-        Ea, Eb = E_nodes[:, i_f, ia[j_p]], E_nodes[:, i_f, ib[j_p]]
+        if callable(E_nodes):
+            Ea, Eb = E_nodes(i_f, ia[j_p]), E_nodes(i_f, ib[j_p])
+        else:
+            Ea, Eb = E_nodes[:, i_f, ia[j_p]], E_nodes[:, i_f, ib[j_p]]
         s_a = np.sign(self.ya[i_f, j_p])
 
         def pieces(P0, P1, E0, E1_, sgn):
@@ -219,45 +229,51 @@ def wave_panel_integrals(K, fy, fz, node_y, node_z, ia, ib, with_gradient=True):
     return I_w, J_y, J_z
 
 
-def add_wave_influence(pot, dn, K, fy, fz, ny, nz, sources):
-    """Add the wave parts of `wave_panel_integrals` of several sets of panels (a section and its
-    mirror image) to the potential matrix pot (F, M, N) and, for the first Nb = dn.shape[1]
-    field points (the body rows, normals (ny, nz)), to the normal-derivative matrix dn
-    (F, Nb, N), in place: pot += Σ I_w, dn += Σ (ny J_y + nz J_z) (eqs. G1-G3).
+def wave_influence(K, fy, fz, ny, nz, nb, sources):
+    """The wave parts of `wave_panel_integrals` summed over several sets of panels (a section
+    and its mirror image): (Σ I_w (F, M, N), Σ (ny J_y + nz J_z) (F, nb, N) on the first nb
+    field points, the body rows with normals (ny, nz)) (eqs. G1-G3), possibly strided views.
 
     The same sums as `wave_panel_integrals` gives, regrouped (round-off level): with
-    ΔP = P(Kw_b) − P(Kw_a), ΔE = e^{Kw_b} − e^{Kw_a} and ds/dw = 1/(t_z − i s t_y) per field point
-    and panel (s = sgn(y − ξ)), J_z = Re(ΔP γ) + ΔE δ and ny J_y + nz J_z = Re(ΔP α) + ΔE β with
-    the frequency-independent factors γ = −2 ds/dw, δ = −2πi ds/dw, α = −2 (nz + i s ny) ds/dw,
+    ΔP = P(Kw_b) − P(Kw_a), ΔE = e^{Kw_b} − e^{Kw_a} = a (b_b − b_a) (`_exp_factors`; conjugated
+    where y < ξ on the panel) and ds/dw = 1/(t_z − i s t_y) per field point and panel
+    (s = sgn(y − ξ)), J_z = Re(ΔP γ) + ΔE δ and ny J_y + nz J_z = Re(ΔP α) + ΔE β with the
+    frequency-independent factors γ = −2 ds/dw, δ = −2πi ds/dw, α = −2 (nz + i s ny) ds/dw,
     β = 2π (s ny − i nz) ds/dw; the panels split at y = ξ are overwritten with their two pieces;
     I_w = J_z/K once for the sum over the sets. sources: a sequence of (node_y, node_z, ia, ib)."""
     K = np.asarray(K, dtype=float)[:, None, None]
     fy = np.asarray(fy, dtype=float)[:, None]
     fz = np.asarray(fz, dtype=float)[:, None]
-    nb = dn.shape[1]
     nyb = np.asarray(ny, dtype=float)[:nb, None]
     nzb = np.asarray(nz, dtype=float)[:nb, None]
     acc = []                        # [cols, Σ J_z, Σ (ny J_y + nz J_z)] per column layout
     for node_y, node_z, ia, ib in sources:
         node_y, node_z, ia, ib = _chain(node_y, node_z, ia, ib)
         geo = _SetGeometry(fy, fz, node_y, node_z, ia, ib)
-        P_nodes, E_nodes = _node_values(K, fy, fz, node_y, node_z)
+        w_nodes = (fz + node_z[None, :]) + 1j * np.abs(fy - node_y[None, :])     # (M, Nn)
+        P_nodes = exp_e1_plus_log(K * w_nodes)
+        a, b = _exp_factors(K, fy, fz, node_y, node_z)
         split = geo.i_f.size > 0
         if split:
-            q, e, y_part = geo.split_pieces(K, fz, P_nodes, E_nodes)
+            def e_at(i_f, nodes):
+                e = a[:, i_f, 0] * b[:, 0, nodes]
+                e.imag *= np.where(fy[i_f, 0] >= node_y[nodes], 1.0, -1.0)
+                return e
+            q, e, y_part = geo.split_pieces(K, fz, P_nodes, e_at)
         dP, cols = _node_differences(P_nodes, ia, ib)
         del P_nodes
-        dE, _ = _node_differences(E_nodes, ia, ib)
-        del E_nodes
         width = dP.shape[-1]
+        db, _ = _node_differences(b, ia, ib)                                   # (F, 1, width)
+        dE = a * db                         # e^{Kw_b} − e^{Kw_a} where y > ξ on the panel
 
-        def padded(x):
-            """(R, N) factors in the columns of dP (zero in the unused columns)."""
-            out = np.zeros((x.shape[0], width), dtype=complex)
+        def padded(x, fill=0.0):
+            """(R, N) factors in the columns of dP (`fill` in the unused columns)."""
+            out = np.full((x.shape[0], width), fill, dtype=x.dtype)
             out[:, cols] = x
             return out
 
         inv, s = geo.inv, geo.sgn
+        dE.imag *= padded(np.where(s < 0, -1.0, 1.0), 1.0)                  # y < ξ: conjugate
         alpha = padded(-2.0 * inv[:nb] * (nzb + 1j * (s[:nb] * nyb)))     # eqs. (G2), (G3)
         beta = padded(2.0 * np.pi * inv[:nb] * (s[:nb] * nyb - 1j * nzb))
         gamma = padded(-2.0 * inv)                                         # eq. (G2)
@@ -286,7 +302,10 @@ def add_wave_influence(pot, dn, K, fy, fz, ny, nz, sources):
     # 1/K as a real factor on the (real, imaginary) pairs: what numpy's complex division by the
     # real K (as K + 0i) computes, (a + 0·b)/K ... = a·(1/K), without its complex-division loop
     inv_K = (1.0 / K)[..., None]
-    for cols, j_z, j_n in acc:
+    for _, j_z, _ in acc:
         j_z.view(float).reshape(j_z.shape + (2,))[...] *= inv_K                # I_w = J_z / K
-        pot += _columns(j_z, cols)
-        dn += _columns(j_n, cols)
+    pot, dn = (_columns(acc[0][1], acc[0][0]), _columns(acc[0][2], acc[0][0]))
+    for cols, j_z, j_n in acc[1:]:
+        pot = pot + _columns(j_z, cols)
+        dn = dn + _columns(j_n, cols)
+    return pot, dn

@@ -51,7 +51,7 @@ import numpy as np
 
 from scipy.linalg.lapack import zgetrf as _zgetrf, zgetrs as _zgetrs
 
-from .green import log_panel_integrals, add_wave_influence, wave_panel_integrals
+from .green import log_panel_integrals, wave_influence, wave_panel_integrals
 from .hull import Station, contour_problem, gap_damping_problem, wetted_contour
 
 
@@ -251,20 +251,21 @@ def _system(inf: _Influence, K, gap_damping=0.0):
     nb = inf.panels.n_body
     n = inf.panels.n
     Kc = K[:, None, None]
-    pot = np.empty((K.size, n, n), dtype=complex)
-    pot[...] = inf.pot_rankine              # Σ_mirror ∫G ds: the Rankine parts, then the waves
+    wave_pot, wave_dn = wave_influence(K, inf.fy, inf.fz, inf.ny, inf.nz, nb,
+                                       [(src.node_y, src.node_z, src.ia, src.ib)
+                                        for src in inf.sources])
+    pot = np.add(inf.pot_rankine, wave_pot)     # Σ_mirror ∫G ds: the Rankine parts + the waves
     A = np.empty_like(pot)
-    dn = A[:, :nb]                          # ∂n Σ_mirror ∫G ds on the body rows
-    dn[...] = inf.dn_rankine
-    add_wave_influence(pot, dn, K, inf.fy, inf.fz, inf.ny, inf.nz,
-                       [(src.node_y, src.node_z, src.ia, src.ib) for src in inf.sources])
-    A[:, :nb, :nb] += np.pi * np.eye(nb)
+    np.add(inf.dn_rankine, wave_dn, out=A[:, :nb])  # ∂n Σ_mirror ∫G ds on the body rows
     nl = n - nb                             # interior lid and gap panels
     ng = inf.panels.n_gap
     np.multiply(-Kc, pot[:, nb:], out=A[:, nb:])                                    # (S2)
     if ng:
         A[:, n - ng:] = 1j * gap_damping * Kc * pot[:, -ng:]                        # (S2g)
-    A[:, nb:, nb:] += 2.0 * np.pi * np.eye(nl)
+    # the jumps: π on the body diagonal (S1), 2π on the lid and gap diagonal (S2), (S2g)
+    diagonal = A.reshape(K.size, n * n)[:, ::n + 1]
+    diagonal[:, :nb] += np.pi
+    diagonal[:, nb:] += 2.0 * np.pi
     return pot, A
 
 
