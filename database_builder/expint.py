@@ -299,9 +299,12 @@ def _evaluate_chunk(w, outs, coefs, want_q, want_p):
         w = wu
     m = np.abs(w.real)
     np.maximum(m, w.imag, out=m)              # m = max(|Re w|, Im w)
-    mid = m >= _M_SMALL
-    mid &= m < _M_BIG                         # NaN -> False
-    n_mid = int(np.count_nonzero(mid))
+    if n and m.min() >= _M_SMALL and m.max() < _M_BIG:     # NaN -> False
+        n_mid = n
+    else:
+        mid = m >= _M_SMALL
+        mid &= m < _M_BIG                     # NaN -> False
+        n_mid = int(np.count_nonzero(mid))
     small = None
     if n_mid == n:                            # usual case: everything from the tables
         node, h = _table_nodes(w, m)
@@ -340,10 +343,47 @@ def _evaluate(z, want_q, want_p):
     cq, cp = _tables()[1:]
     coefs = ([cq] if want_q else []) + ([cp] if want_p else [])
     outs = [np.empty(n, dtype=np.complex128) for _ in coefs]
-    for a in range(0, n, _CHUNK):
-        b = min(a + _CHUNK, n)
-        _evaluate_chunk(w[a:b], [o[a:b] for o in outs], coefs, want_q, want_p)
+    if n >= 2 * _CHUNK and not np.signbit(w.imag).any():
+        _evaluate_large(w, outs, coefs, want_q, want_p)
+    else:
+        for a in range(0, n, _CHUNK):
+            b = min(a + _CHUNK, n)
+            _evaluate_chunk(w[a:b], [o[a:b] for o in outs], coefs, want_q, want_p)
     return [o.reshape(shape) if shape else o[0] for o in outs]
+
+
+def _evaluate_large(w, outs, coefs, want_q, want_p):
+    """`_evaluate_chunk` for a long array in the closed upper half-plane (no −0.0), the same
+    values element by element: the range of max(|Re w|, Im w) decided once for the whole array,
+    the tables applied chunk by chunk to every element, then the few elements outside the
+    tables' range (power series near 0, asymptotic series, NaN) overwritten in one call each,
+    instead of a mixed-chunk dispatch per chunk. Arrays mostly outside the tables' range go
+    chunk by chunk as before."""
+    n = w.size
+    m = np.abs(w.real)
+    np.maximum(m, w.imag, out=m)              # m = max(|Re w|, Im w)
+    inside = bool(m.min() >= _M_SMALL) and bool(m.max() < _M_BIG)   # NaN -> False
+    rest = None
+    if not inside:
+        mid = m >= _M_SMALL
+        mid &= m < _M_BIG                     # NaN -> False
+        rest = np.flatnonzero(~mid)
+        if 2 * rest.size > n:                 # mostly outside the tables: chunk by chunk
+            for a in range(0, n, _CHUNK):
+                b = min(a + _CHUNK, n)
+                _evaluate_chunk(w[a:b], [o[a:b] for o in outs], coefs, want_q, want_p)
+            return
+    with np.errstate(all="ignore"):           # outside the range: garbage, overwritten below
+        for a in range(0, n, _CHUNK):
+            b = min(a + _CHUNK, n)
+            node, h = _table_nodes(w[a:b], m[a:b])
+            for o, c in zip(outs, coefs):
+                _horner_table(c, node, h, out=o[a:b])
+    if rest is not None and rest.size:
+        small = m[rest] < _M_SMALL
+        for sel, kernel in ((rest[small], _series), (rest[~small], _asymptotic)):
+            if sel.size:
+                _scatter(outs, sel, kernel(w[sel], want_q, want_p))
 
 
 # ===========================================================================================

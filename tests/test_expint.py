@@ -269,6 +269,27 @@ def test_results_do_not_depend_on_the_array_they_come_in():
         np.testing.assert_allclose(scal, np.concatenate([ref_t[:20], ref_o[::10]]), **same)
 
 
+def test_long_arrays_equal_their_chunks_evaluated_alone():
+    """Arrays of more than two chunks (the builder's case) decide the tables' range once for the
+    whole array and overwrite the few elements outside it afterwards: element by element the
+    same values as the same elements in short arrays (all-table, mixed near 0 and beyond the
+    tables, NaN, mostly outside the tables), bitwise where the same kernel runs."""
+    rng = np.random.default_rng(11)
+    n = 3 * 8192 + 17
+    table = -60.0 * rng.random(n) + 1j * 150.0 * rng.random(n)
+    tiny = 1e-3 * (-rng.random(40) + 1j * rng.random(40))
+    huge = -300.0 + 1j * rng.random(40)
+    cases = {"all table": table,
+             "mixed": np.concatenate([table[:9000], tiny, table[9000:], huge, [np.nan, 0j]]),
+             "mostly outside": np.concatenate([np.resize(tiny, n), table[:100]])}
+    for f in (exp_e1, exp_e1_plus_log):
+        for name, z in cases.items():
+            with np.errstate(all="raise"):       # no floating-point warnings escape
+                got = f(z)
+            alone = np.concatenate([f(z[a:a + 500]) for a in range(0, z.size, 500)])
+            np.testing.assert_array_equal(got, alone, err_msg=name)
+
+
 def test_shapes_dtypes_and_inputs_untouched():
     z = -3.0 + 2.0j
     assert isinstance(exp_e1(z), np.complex128)
