@@ -24,10 +24,10 @@ task of each.
 the workers), CPU time: the sections solved (the distinct section x draught tasks) split into
 the twin section and the isolated demi-hull, and, by cProfile over every ``--sample``-th task,
 the Green-function influence matrices (``section._system``; of which the special function
-``expint.exp_e1_plus_log``), the linear solves (``numpy.linalg.solve``), the Rankine parts
+``expint.exp_e1_plus_log``), the linear solves (``section._solve_with_adjoint``), the Rankine parts
 (``section._influence``) and the infinite-frequency problem; then one task's four problems (twin
 and isolated, fine and coarse) and the stages of the largest one's influence matrices (P(Kw),
-e^{Kw}, the rest) and its solve, the pickling of a task's arguments and result; then the
+the e^{Kw} differences, the rest) and its solve, the pickling of a task's arguments and result; then the
 main-process stages timed directly: the Froude-Krylov moments and the hydrostatics, the NetCDF
 write, and the start-up of the 2-process pool.
 """
@@ -240,7 +240,7 @@ def run_profile(sample, root=ROOT):
     for label, func, part in (
             ("influence matrices (Green function, _system)", "_system", "section"),
             ("  of which the special function P(Kw)", "exp_e1_plus_log", "expint"),
-            ("linear solves (numpy.linalg.solve)", "solve", "linalg"),
+            ("linear solves (LAPACK getrf/getrs)", "_solve_with_adjoint", "section"),
             ("Rankine parts (_influence)", "_influence", "section"),
             ("infinite-frequency problem", "infinite_frequency_added_mass", "section"),
             ("panelling (panel_section)", "panel_section", "section")):
@@ -282,7 +282,7 @@ def run_profile(sample, root=ROOT):
 def fine_twin_stages(hull, g, st, draught, reps=5):
     """CPU time of the four problems of one task (twin / isolated, fine / coarse) and, for the
     largest one (the fine twin section), the stages of its influence matrices: the special
-    function P(Kw), e^{Kw}, the rest (node differences, panel directions, the sums into the
+    function P(Kw), the e^{Kw} differences, the rest (node differences, panel directions, the sums into the
     matrices), and its solve; then what a task costs in pickling (arguments and result)."""
     import pickle
     from database_builder import database as D, expint as X, section as S
@@ -313,22 +313,29 @@ def fine_twin_stages(hull, g, st, draught, reps=5):
         print(f"  {label:16s} N {p.n:3d}, {p.node_y.size:3d} nodes: {t_all:6.1f} ms, of which "
               f"the influence matrices {t_sys:5.1f} ms")
         if label == "twin fine":
+            from database_builder import green as G
             pot, A = S._system(inf, K, eps)
-            rhs = np.zeros((K.size, p.n, 1 + g.wavenumber.size), complex)
-            rhs[:, :p.n_body] = 1.0
-            t_solve = best(lambda: np.linalg.solve(A, rhs))
+            nzb = inf.nz[:p.n_body]
+            c = (2.0 * p.length[:p.n_body] * nzb) @ pot[:, :p.n_body]
+            t_solve = best(lambda: S._solve_with_adjoint(A.copy(), nzb, c))
             t_p = t_e = 0.0
+            Kc = K[:, None, None]
+            fy, fz = inf.fy[:, None], inf.fz[:, None]
             for src in inf.sources:
-                w = (inf.fz[:, None] + src.node_z[None, :]) + 1j * np.abs(inf.fy[:, None]
-                                                                          - src.node_y[None, :])
-                Kw = K[:, None, None] * w
+                ny_, nz_, _, _ = G._chain(src.node_y, src.node_z, src.ia, src.ib)
+                w = (fz + nz_[None, :]) + 1j * np.abs(fy - ny_[None, :])
+                Kw = Kc * w
                 t_p += best(lambda: X.exp_e1_plus_log(Kw))
-                t_e += best(lambda: np.exp(Kw))
-            n_el = 2 * K.size * p.n * p.node_y.size
-            print(f"    influence matrices: P(Kw) {t_p:5.1f} ms, e^(Kw) {t_e:5.1f} ms, the rest "
-                  f"{t_sys - t_p - t_e:5.1f} ms ({n_el} field point x node x frequency values; "
-                  f"{1e6 * t_sys / n_el:.0f} ns each); the solve (50 right-hand sides) "
-                  f"{t_solve:5.1f} ms")
+
+                def e_differences():
+                    a, b = G._exp_factors(Kc, fy, fz, ny_, nz_)
+                    return a * (b[..., 1:] - b[..., :-1])
+                t_e += best(e_differences)
+            n_el = 2 * K.size * p.n * ny_.size
+            print(f"    influence matrices: P(Kw) {t_p:5.1f} ms, e^(Kw) differences {t_e:5.1f} "
+                  f"ms, the rest {t_sys - t_p - t_e:5.1f} ms ({n_el} field point x node x "
+                  f"frequency values; {1e6 * t_sys / n_el:.0f} ns each); the solve (heave and "
+                  f"adjoint, one LU per frequency) {t_solve:5.1f} ms")
     args = (st.y, st.z, draught, hull.separation, g.omega, g.wavenumber, hull.rho, hull.g,
             g.n_panels, g.gap_damping)
     res = D._solve_task(args)
