@@ -257,7 +257,6 @@ def _system(inf: _Influence, K, gap_damping=0.0):
     pot = np.add(inf.pot_rankine, wave_pot)     # Σ_mirror ∫G ds: the Rankine parts + the waves
     A = np.empty_like(pot)
     np.add(inf.dn_rankine, wave_dn, out=A[:, :nb])  # ∂n Σ_mirror ∫G ds on the body rows
-    nl = n - nb                             # interior lid and gap panels
     ng = inf.panels.n_gap
     np.multiply(-Kc, pot[:, nb:], out=A[:, nb:])                                    # (S2)
     if ng:
