@@ -3,6 +3,7 @@ the speed work of issue 21, alternately in the same run, and the profile of its 
 
     python benchmarks/bench_database_speed.py [--runs 3] [--baseline 00885c8]
     python benchmarks/bench_database_speed.py --profile [--sample 4]
+    python benchmarks/bench_database_speed.py --tasks [--runs 3] [--baseline 97eb7ce]
 
 Timing: each run builds the database of examples/wigley_catamaran.toml on build.py's grid
 (``build.build_or_reuse_database`` with the cache off, so including the NetCDF write) in a
@@ -14,14 +15,19 @@ grows with the load, the CPU time much less).  Then every variable of the two da
 last run is compared: the largest |after - before| / max |before| per variable and whether the
 arrays are identical to the last bit.
 
+``--tasks``: CPU per section task (one process, BLAS on one thread as in the workers): 9
+tasks of the example grid (3 stations x 3 draughts), each solved --runs times by the baseline's
+builder and this checkout's alternately (both imported in the one process), the minimum per
+task of each.
+
 ``--profile [--root DIR]``: where the time of a build goes, in one process (no pool; BLAS on one thread like
 the workers), CPU time: the sections solved (the distinct section x draught tasks) split into
 the twin section and the isolated demi-hull, and, by cProfile over every ``--sample``-th task,
 the Green-function influence matrices (``section._system``; of which the special function
-``expint.exp_e1_plus_log``), the linear solves (``numpy.linalg.solve``), the Rankine parts
+``expint.exp_e1_plus_log``), the linear solves (``section._solve_with_adjoint``), the Rankine parts
 (``section._influence``) and the infinite-frequency problem; then one task's four problems (twin
 and isolated, fine and coarse) and the stages of the largest one's influence matrices (P(Kw),
-e^{Kw}, the rest) and its solve, the pickling of a task's arguments and result; then the
+the e^{Kw} differences, the rest) and its solve, the pickling of a task's arguments and result; then the
 main-process stages timed directly: the Froude-Krylov moments and the hydrostatics, the NetCDF
 write, and the start-up of the 2-process pool.
 """
@@ -103,6 +109,58 @@ def compare(path_after, path_before):
         b.close()
 
 
+def run_tasks(runs, baseline):
+    """CPU per task, one thread, one process: 9 tasks of the example grid (3 stations x 3
+    draughts) solved by the baseline's builder (its database_builder/ imported as the package
+    ``database_builder_baseline``) and by this checkout's, alternately, `runs` times each; the
+    minimum per task of each (robust against the other jobs' bursts), summed."""
+    import importlib
+    import shutil
+    sys.path.insert(0, str(ROOT))
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(1)
+    import build
+    from database_builder import database as D_new
+    from database_builder.hull import is_zero_beam, load_hull
+    with tempfile.TemporaryDirectory() as tmp:
+        extract_baseline(baseline, Path(tmp) / "x")
+        shutil.move(Path(tmp) / "x" / "database_builder", Path(tmp) / "database_builder_baseline")
+        sys.path.insert(0, tmp)
+        D_old = importlib.import_module("database_builder_baseline.database")
+        for D in (D_old, D_new):
+            getattr(D, "_keep_freed_memory", lambda: None)()
+            importlib.import_module(D.__package__ + ".expint")._tables()
+        hull = load_hull(build.DEFAULT_HULL)
+        o = build.grid_options(build.parse_args([]))
+        g = D_new.default_grid(hull, n_draughts=o["draughts"], n_omega=o["frequencies"],
+                               n_wavenumber=o["wavenumbers"], n_panels=o["panels"])
+        g = dataclasses.replace(g, omega=build.extend_axis(g.omega,
+                                                           o["tail_encounter_frequency"]),
+                                wavenumber=build.extend_axis(g.wavenumber, o["tail_wavenumber"]))
+        sts = [s for s in hull.stations if not is_zero_beam(s)]
+        n = g.draught.size
+        best = {"before": [], "after": []}
+        for i in (2, len(sts) // 2, len(sts) - 3):
+            for j in (1, n // 2, n - 1):
+                st = sts[i]
+                args = (st.y, st.z, g.draught[j], hull.separation, g.omega, g.wavenumber,
+                        hull.rho, hull.g, g.n_panels, g.gap_damping)
+                ts = {"before": [], "after": []}
+                for _ in range(runs):
+                    for label, D in (("before", D_old), ("after", D_new)):
+                        t = time.process_time()
+                        D._solve_task(args)
+                        ts[label].append(time.process_time() - t)
+                for label in ts:
+                    best[label].append(min(ts[label]))
+    tb, ta = (1e3 * statistics.mean(best[k]) for k in ("before", "after"))
+    print(f"CPU per task (mean over 9 tasks of the minimum of {runs} alternating solves each, "
+          f"one thread): before ({baseline}) {tb:.1f} ms, after (this checkout) {ta:.1f} ms; "
+          f"after / before {ta / tb:.3f} ({100 * (1 - ta / tb):.1f} % less)")
+    print("  per task, before / after ms: " + ", ".join(
+        f"{1e3 * b:.0f}/{1e3 * a:.0f}" for b, a in zip(best["before"], best["after"])))
+
+
 def run_timing(runs, baseline):
     with tempfile.TemporaryDirectory() as tmp:
         base_root = Path(tmp) / "baseline"
@@ -182,7 +240,7 @@ def run_profile(sample, root=ROOT):
     for label, func, part in (
             ("influence matrices (Green function, _system)", "_system", "section"),
             ("  of which the special function P(Kw)", "exp_e1_plus_log", "expint"),
-            ("linear solves (numpy.linalg.solve)", "solve", "linalg"),
+            ("linear solves (LAPACK getrf/getrs)", "_solve_with_adjoint", "section"),
             ("Rankine parts (_influence)", "_influence", "section"),
             ("infinite-frequency problem", "infinite_frequency_added_mass", "section"),
             ("panelling (panel_section)", "panel_section", "section")):
@@ -224,7 +282,7 @@ def run_profile(sample, root=ROOT):
 def fine_twin_stages(hull, g, st, draught, reps=5):
     """CPU time of the four problems of one task (twin / isolated, fine / coarse) and, for the
     largest one (the fine twin section), the stages of its influence matrices: the special
-    function P(Kw), e^{Kw}, the rest (node differences, panel directions, the sums into the
+    function P(Kw), the e^{Kw} differences, the rest (node differences, panel directions, the sums into the
     matrices), and its solve; then what a task costs in pickling (arguments and result)."""
     import pickle
     from database_builder import database as D, expint as X, section as S
@@ -255,22 +313,29 @@ def fine_twin_stages(hull, g, st, draught, reps=5):
         print(f"  {label:16s} N {p.n:3d}, {p.node_y.size:3d} nodes: {t_all:6.1f} ms, of which "
               f"the influence matrices {t_sys:5.1f} ms")
         if label == "twin fine":
+            from database_builder import green as G
             pot, A = S._system(inf, K, eps)
-            rhs = np.zeros((K.size, p.n, 1 + g.wavenumber.size), complex)
-            rhs[:, :p.n_body] = 1.0
-            t_solve = best(lambda: np.linalg.solve(A, rhs))
+            nzb = inf.nz[:p.n_body]
+            c = (2.0 * p.length[:p.n_body] * nzb) @ pot[:, :p.n_body]
+            t_solve = best(lambda: S._solve_with_adjoint(A.copy(), nzb, c))
             t_p = t_e = 0.0
+            Kc = K[:, None, None]
+            fy, fz = inf.fy[:, None], inf.fz[:, None]
             for src in inf.sources:
-                w = (inf.fz[:, None] + src.node_z[None, :]) + 1j * np.abs(inf.fy[:, None]
-                                                                          - src.node_y[None, :])
-                Kw = K[:, None, None] * w
+                ny_, nz_, _, _ = G._chain(src.node_y, src.node_z, src.ia, src.ib)
+                w = (fz + nz_[None, :]) + 1j * np.abs(fy - ny_[None, :])
+                Kw = Kc * w
                 t_p += best(lambda: X.exp_e1_plus_log(Kw))
-                t_e += best(lambda: np.exp(Kw))
-            n_el = 2 * K.size * p.n * p.node_y.size
-            print(f"    influence matrices: P(Kw) {t_p:5.1f} ms, e^(Kw) {t_e:5.1f} ms, the rest "
-                  f"{t_sys - t_p - t_e:5.1f} ms ({n_el} field point x node x frequency values; "
-                  f"{1e6 * t_sys / n_el:.0f} ns each); the solve (50 right-hand sides) "
-                  f"{t_solve:5.1f} ms")
+
+                def e_differences():
+                    a, b = G._exp_factors(Kc, fy, fz, ny_, nz_)
+                    return a * (b[..., 1:] - b[..., :-1])
+                t_e += best(e_differences)
+            n_el = 2 * K.size * p.n * ny_.size
+            print(f"    influence matrices: P(Kw) {t_p:5.1f} ms, e^(Kw) differences {t_e:5.1f} "
+                  f"ms, the rest {t_sys - t_p - t_e:5.1f} ms ({n_el} field point x node x "
+                  f"frequency values; {1e6 * t_sys / n_el:.0f} ns each); the solve (heave and "
+                  f"adjoint, one LU per frequency) {t_solve:5.1f} ms")
     args = (st.y, st.z, draught, hull.separation, g.omega, g.wavenumber, hull.rho, hull.g,
             g.n_panels, g.gap_damping)
     res = D._solve_task(args)
@@ -284,12 +349,17 @@ def main():
     p.add_argument("--runs", type=int, default=3)
     p.add_argument("--baseline", default="00885c8", help="git commit of the 'before' builder")
     p.add_argument("--profile", action="store_true")
+    p.add_argument("--tasks", action="store_true",
+                   help="CPU per task (one thread, one process), baseline and this checkout "
+                        "alternating --runs times")
     p.add_argument("--sample", type=int, default=4, help="cProfile every n-th task")
     p.add_argument("--root", default=str(ROOT),
                    help="--profile: the checkout to profile (e.g. an extracted baseline)")
     a = p.parse_args()
     if a.profile:
         run_profile(a.sample, Path(a.root))
+    elif a.tasks:
+        run_tasks(a.runs, a.baseline)
     else:
         run_timing(a.runs, a.baseline)
 
