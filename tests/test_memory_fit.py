@@ -164,14 +164,16 @@ def test_memory_rao_within_2_percent_of_the_true_coefficients_off_the_fit_rows(
     w0 = w0[(w0 >= lo) & (w0 <= hi)]
     assert w0.size >= 40
     fit = memory_raos(sim, w0, coefficients="fit")
-    keep, sim.fit = sim.fit, TrueCoefficients(probe, a, b, sim.fit.a_inf.shape[1])
+    rad = sim.radiation
+    keep, rad.fit = rad.fit, TrueCoefficients(probe, a, b, rad.fit.a_inf.shape[1])
     try:
         true = memory_raos(sim, w0, coefficients="fit")
     finally:
-        sim.fit = keep
+        rad.fit = keep
     err = [float(np.abs(f - t).max() / np.abs(t).max()) for f, t in zip(fit, true)]
     print(f"Fn {fn}: off the rows against the truth, heave / pitch {100 * err[0]:.2f} / "
           f"{100 * err[1]:.2f} %")
+    assert min(err) > 1e-6, err     # the truth was used (not the fit twice)
     assert max(err) < 0.02, err
 
 
