@@ -1655,7 +1655,8 @@ def test_frequency_strategy_takes_one_component_of_the_sea(database, work):
     got = np.array([[float(v) for v in line.split()] for line in lines[2:]])
     sim = Simulator(db, wave_amplitude=0.03, wave_frequency=5.0, forward_speed=0.0,
                     ramp_periods=2.0, max_step_fraction=0.02, validity="ignore")
-    we, ramp = sim.omega_e, 2.0 * 2 * math.pi / sim.omega_e
+    we = sim.radiation.omega_e
+    ramp = 2.0 * 2 * math.pi / we
     t = got[:, 0]
     r = np.where(t < ramp, 0.5 * (1 - np.cos(np.pi * t / ramp)), 1.0)
     np.testing.assert_allclose(got[:, 1], 0.03 * r * np.cos(we * t), rtol=0, atol=1e-15)
