@@ -172,9 +172,24 @@ def extend_axis(axis, top, ratio=TAIL_RATIO):
     return np.concatenate((axis, tail))
 
 
+def database_grid(hull, options: dict):
+    """The database grid of ``hull`` for build.py's grid ``options`` (grid_options): the
+    builder's default_grid with the irregular-sea tails of extend_axis (the grid that
+    build_or_reuse_database builds)."""
+    from database_builder.database import default_grid  # noqa: PLC0415
+    grid = default_grid(hull, n_draughts=options["draughts"],
+                        wave_frequency_range=tuple(options["wave_frequency_range"]),
+                        n_omega=options["frequencies"], n_wavenumber=options["wavenumbers"],
+                        max_froude_number=options["max_froude"], n_panels=options["panels"],
+                        omega_axis_kind=options.get("omega_axis", "uniform"))
+    return dataclasses.replace(
+        grid, omega=extend_axis(grid.omega, options["tail_encounter_frequency"]),
+        wavenumber=extend_axis(grid.wavenumber, options["tail_wavenumber"]))
+
+
 def build_or_reuse_database(hull_file: Path, options: dict, workers=None,
                             use_cache=True, cache_dir: Path = CACHE_DIR) -> Path:
-    from database_builder.database import build_database, default_grid, write_database
+    from database_builder.database import build_database, write_database
     from database_builder.hull import load_hull  # noqa: PLC0415
 
     hull = load_hull(hull_file)           # validates: clear message on a bad hull file
@@ -183,14 +198,7 @@ def build_or_reuse_database(hull_file: Path, options: dict, workers=None,
     if use_cache and path.is_file():
         _say("database", f"reusing the cached database {path}")
         return path
-    grid = default_grid(hull, n_draughts=options["draughts"],
-                        wave_frequency_range=tuple(options["wave_frequency_range"]),
-                        n_omega=options["frequencies"], n_wavenumber=options["wavenumbers"],
-                        max_froude_number=options["max_froude"], n_panels=options["panels"],
-                        omega_axis_kind=options.get("omega_axis", "uniform"))
-    grid = dataclasses.replace(
-        grid, omega=extend_axis(grid.omega, options["tail_encounter_frequency"]),
-        wavenumber=extend_axis(grid.wavenumber, options["tail_wavenumber"]))
+    grid = database_grid(hull, options)
     _say("database", f"building the database of {hull.name!r}: {len(hull.stations)} stations x "
          f"{grid.draught.size} draughts x {grid.omega.size} frequencies x "
          f"{grid.wavenumber.size} wave numbers, {grid.n_panels} panels")

@@ -21,8 +21,9 @@ def _crossing(w, b, i, level, step):
     return None
 
 
-def spike_widths(omega, b):
-    """Half-power widths [same unit as omega] of every interior local maximum of b."""
+def spikes(omega, b):
+    """(ω of every interior local maximum of b, its half-power width), two arrays [unit of
+    omega], in increasing ω."""
     w = np.asarray(omega, dtype=float)
     b = np.asarray(b, dtype=float)
     if w.shape != b.shape or w.ndim != 1 or w.size < 3 or np.any(np.diff(w) <= 0):
@@ -39,4 +40,23 @@ def spike_widths(omega, b):
             out.append(2.0 * abs((hi if hi is not None else lo) - w[i]))
         else:
             out.append(np.inf)
-    return np.array(out)
+    return w[peaks], np.array(out)
+
+
+def spike_widths(omega, b):
+    """Half-power widths [same unit as omega] of every interior local maximum of b."""
+    return spikes(omega, b)[1]
+
+
+def local_spacing(axis, omega):
+    """Spacing of the sampled ``axis`` (increasing) at each ``omega`` in [axis[0], axis[-1]]:
+    the length of the axis interval that holds it (the upper one at a sample, the last one at
+    axis[-1])."""
+    axis = np.asarray(axis, dtype=float)
+    w = np.asarray(omega, dtype=float)
+    if axis.ndim != 1 or axis.size < 2 or np.any(np.diff(axis) <= 0):
+        raise ValueError("local_spacing needs a 1-D increasing axis of >= 2 samples")
+    if np.any(w < axis[0]) or np.any(w > axis[-1]):
+        raise ValueError(f"local_spacing: omega outside the axis [{axis[0]}, {axis[-1]}]")
+    j = np.clip(np.searchsorted(axis, w, side="right") - 1, 0, axis.size - 2)
+    return np.diff(axis)[j]

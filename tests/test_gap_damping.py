@@ -11,10 +11,11 @@ import pytest
 
 from database_builder.__main__ import main as builder_cli
 from database_builder.database import (DEFAULT_GAP_DAMPING, build_database, default_grid,
-                                       write_database)
+                                       omega_axis, write_database)
 from database_builder.hull import HullFileError, load_hull, wigley_catamaran, write_hull
 from database_builder.section import solve_section
-from database_builder.spikes import spike_widths
+from database_builder.spikes import local_spacing, spike_widths, spikes
+from build_script import load_build_script
 
 ROOT = Path(__file__).resolve().parents[1]
 WIGLEY = ROOT / "examples" / "wigley_catamaran.toml"
@@ -77,38 +78,101 @@ def test_lid_dissipation_closes_the_energy_balance(hull, eps):
 
 
 def test_spike_widths_of_a_lorentzian():
-    """Half-power width of b = c/((ω-ω0)² + γ²) is 2γ (two well separated peaks)."""
+    """Half-power width of b = c/((ω-ω0)² + γ²) is 2γ, its maximum at ω0 (two well separated
+    peaks)."""
     w = np.linspace(0.0, 10.0, 20001)
     b = 0.01 / ((w - 3.0) ** 2 + 0.05**2) + 0.05 / ((w - 7.0) ** 2 + 0.4**2)
     widths = spike_widths(w, b)
     np.testing.assert_allclose(widths, [0.1, 0.8], rtol=5e-3)
+    at, widths2 = spikes(w, b)
+    np.testing.assert_allclose(at, [3.0, 7.0], atol=w[1] - w[0])
+    np.testing.assert_array_equal(widths2, widths)
     assert spike_widths(w, w).size == 0                       # no interior maximum
     with pytest.raises(ValueError, match="increasing"):
         spike_widths(w[::-1], b)
 
 
-def _narrowest(hull, eps, station, draught):
-    grid = default_grid(hull, gap_damping=eps)
+def test_local_spacing_is_the_interval_that_holds_the_frequency():
+    """On the graded axis (uniform below the knee, spacing growing like ω above) the local
+    spacing is the uniform step below the knee and d(ω)/ds = ω / knee times the step above."""
+    knee, lo, hi, n = 6.0, 1.5, 29.0, 44
+    axis = omega_axis(lo, hi, n, "graded", knee)
+    ds = (knee * (1 + np.log(hi / knee)) - lo) / (n - 1)
+    np.testing.assert_allclose(local_spacing(axis, [lo, 3.0, 5.5]), ds, rtol=1e-12)
+    w = np.array([10.0, 20.0, 28.0])
+    np.testing.assert_allclose(local_spacing(axis, w), w / knee * ds, rtol=0.1)
+    assert local_spacing(axis, axis[3]) == axis[4] - axis[3]     # the upper interval
+    assert local_spacing(axis, hi) == axis[-1] - axis[-2]
+    with pytest.raises(ValueError, match="outside the axis"):
+        local_spacing(axis, 30.0)
+
+
+@pytest.fixture(scope="module")
+def shipped(hull):
+    """The omega axis of the database that `python build.py` ships (build.database_grid of its
+    default options: graded, with the irregular-sea tail) and the top of its regular-wave
+    range (the same axis without the tail)."""
+    build = load_build_script()
+    options = build.grid_options(build.parse_args([]))
+    grid = build.database_grid(hull, options)
+    regular = build.database_grid(hull, {**options, "tail_encounter_frequency": 0.0})
+    assert grid.omega_axis == "graded" and grid.omega[:regular.omega.size].tolist() == \
+        regular.omega.tolist()
+    return grid, float(regular.omega[-1])
+
+
+def _peaks(hull, grid, eps, station, draught, lo, hi, per_interval=20):
+    """(ω, half-power width, local spacing of the shipped axis) of every b33 maximum of one twin
+    section (the fine panels, no Richardson step), `per_interval` frequencies per interval of
+    the shipped axis between lo and hi."""
+    om = grid.omega[(grid.omega >= lo) & (grid.omega <= hi)]
+    w = np.concatenate([np.linspace(om[i], om[i + 1], per_interval, endpoint=False)
+                        for i in range(om.size - 1)] + [om[-1:]])
     st = hull.stations[station]
-    w = np.linspace(grid.omega[0], grid.omega[-1], 500)
     r = solve_section(st.y, st.z, draught, hull.separation, w, rho=hull.rho, g=hull.g,
                       n_panels=grid.n_panels, gap_damping=eps, extrapolate=False)
-    return spike_widths(w, r.radiation_damping).min(), grid.omega[1] - grid.omega[0]
+    at, width = spikes(w, r.radiation_damping)
+    return at, width, local_spacing(grid.omega, at)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("station, draught", [(10, 0.1875), (3, 0.1875), (10, 0.05),
-                                              (10, 0.26)])
-def test_no_twin_section_spike_narrower_than_the_database_spacing(hull, station, draught):
+                                              (10, 0.26), (10, "top")])
+def test_no_twin_section_spike_narrower_than_the_database_spacing(hull, shipped, station,
+                                                                  draught):
     """Every local b33 maximum of the twin sections (midship and a fine bow-side station;
-    design, shallow and deep draught), 500 frequencies over the default database's ωe range,
-    is at least as wide (half power) as the ω spacing of the default database at the default
-    ε. The undamped midship section (ε = 0) has spikes narrower than a tenth of it."""
-    width, d_omega = _narrowest(hull, DEFAULT_GAP_DAMPING, station, draught)
-    assert width >= d_omega, (width, d_omega)
+    design, shallow, deep and the top draught level), over the regular-wave range of the
+    shipped (graded) omega axis, at least 10 frequencies per axis interval, is at least as wide
+    (half power) as the shipped axis's local spacing at the maximum's frequency, at the
+    shipped ε (issue 18 s. 1). The undamped midship section (ε = 0) has spikes narrower than
+    a tenth of it (100 frequencies per interval)."""
+    grid, top = shipped
+    draught = grid.draught[-1] if draught == "top" else draught
+    at, width, spacing = _peaks(hull, grid, grid.gap_damping, station, draught,
+                                grid.omega[0], top)
+    assert at.size > 0 and np.all(width >= spacing), list(zip(at, width, spacing))
     if (station, draught) == (10, 0.1875):
-        width0, _ = _narrowest(hull, 0.0, station, draught)
-        assert width0 < 0.1 * d_omega, width0
+        at0, width0, spacing0 = _peaks(hull, grid, 0.0, station, draught, grid.omega[0], top,
+                                       per_interval=100)
+        assert np.min(width0 / spacing0) < 0.1, list(zip(at0, width0, spacing0))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=(
+    "measured (h18-close): in the shipped axis's irregular-sea tail (29.3-60 rad/s, spacing "
+    "1.5-5.3 rad/s) the twin sections' b33 has many peaks narrower than the local spacing, "
+    "e.g. midship draught 0.05 m: 45.9 rad/s width 0.083 (spacing 3.5), midship 0.1875 m: "
+    "52.6 rad/s width 0.16 (spacing 4.6); the wave there (3.0 cm long at 45 rad/s, 2.3 cm at "
+    "52) is as long as the largest gap-lid panels (2.9-3.7 cm near the centre plane)"))
+@pytest.mark.parametrize("station, draught", [(10, 0.1875), (10, 0.05)])
+def test_no_twin_section_spike_narrower_than_the_spacing_of_the_tail(hull, shipped, station,
+                                                                     draught):
+    """The same check on the shipped axis's irregular-sea tail (above the regular-wave
+    range)."""
+    grid, top = shipped
+    at, width, spacing = _peaks(hull, grid, grid.gap_damping, station, draught, top,
+                                grid.omega[-1])
+    assert np.all(width >= spacing), list(zip(at, width, spacing))
 
 
 def test_hull_file_key_cli_flag_and_errors(tmp_path):

@@ -133,22 +133,18 @@ def heave_resonance(db, U):
 
 @pytest.mark.parametrize("froude", [0.0, 0.677])
 def test_example_database_covers_the_heave_resonance_sea(wigley_db, froude):
-    """The axes that ``python build.py`` writes (default_grid and the tails of extend_axis)
+    """The axes that ``python build.py`` writes (database_grid: default_grid and the tails of
+    extend_axis)
     hold >= 99 % of the energy of a JONSWAP sea whose Tp is at the example's heave resonance
     (found on the 60-frequency test database of the same hull): at Fn 0.677 the encounter
     frequency of the short waves (omega axis), at Fn 0 their wave number (wavenumber axis)."""
     build = _build_module()
-    from database_builder.database import default_grid
     from database_builder.hull import load_hull
     opts = {dest: default for dest, _, _, default, _ in build.GRID_OPTIONS}
     hull = load_hull(ROOT / "examples" / "wigley_catamaran.toml")
-    g = default_grid(hull, n_draughts=opts["draughts"],
-                     wave_frequency_range=tuple(opts["wave_frequency_range"]),
-                     n_omega=opts["frequencies"], n_wavenumber=opts["wavenumbers"],
-                     max_froude_number=opts["max_froude"], n_panels=opts["panels"],
-                     omega_axis_kind=opts["omega_axis"])
-    axes = dataclasses.replace(g, omega=build.extend_axis(g.omega, opts["tail_encounter_frequency"]),
-                               wavenumber=build.extend_axis(g.wavenumber, opts["tail_wavenumber"]))
+    axes = build.database_grid(hull, opts)
+    g = build.database_grid(hull, {**opts, "tail_encounter_frequency": 0.0,
+                                   "tail_wavenumber": 0.0})
     U = froude * math.sqrt(wigley_db.g * wigley_db.length)
     tp = 2.0 * math.pi / heave_resonance(wigley_db, U)
 
