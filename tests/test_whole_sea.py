@@ -3,7 +3,6 @@ exciting forces need the database, and the example database covers the seas at t
 resonance.  References: the spectrum's own Hs and its integral over the database range, a sea
 of only the components inside the range (the forces must not see the others), and the
 frequency-domain RAOs of the example hull (where the resonance is)."""
-import dataclasses
 import math
 from pathlib import Path
 
