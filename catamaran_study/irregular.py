@@ -64,7 +64,8 @@ __all__ = ["IrregularCase", "IrregularSettings", "IrregularSweep", "record_stati
 IRREGULAR_VERSION = 5          # bump when the runner or the statistics change (case keys)
 #: IrregularSettings.memory_speed_terms: a form of fmu_src.memory_speed, or "auto" - the FMUs'
 #: default where they accept it at the case's speed, else "convected" (what their refusal
-#: message proposes: the default "stf" diverges statically in pitch above Fn ~0.55)
+#: message proposes: the default "stf" diverges statically in pitch above Fn ~0.52 on the
+#: shipped database, docs/validation/between_samples.md)
 MEMORY_SPEED_CHOICES = ("auto",) + tuple(MEMORY_SPEED_TERMS)
 SIGNAL_STATISTICS = {
     "std": "standard deviation",
@@ -538,6 +539,14 @@ def _exceedance(y):
     return s, 1.0 - (np.arange(s.size) + 0.5) / s.size
 
 
+def _engine_name(runner_id):
+    """What stepped the cases, for the page: the native FMU (its runner id names
+    NativeCaseRunner) or the Python SeaSimulator."""
+    if runner_id and "NativeCaseRunner" in str(runner_id):
+        return "the native FMU (`CatamaranMotionsNative.fmu`, the C kernel of `SeaSimulator`)"
+    return "`SeaSimulator`"
+
+
 def write_page(sw: IrregularSweep, ds, out: Path, seconds,
                command="python -m catamaran_study.irregular --out docs/validation"):
     """docs/validation/irregular.md + irregular_spectra.png + irregular_exceedance.png."""
@@ -681,7 +690,8 @@ def write_page(sw: IrregularSweep, ds, out: Path, seconds,
         f"{ds.attrs['n_cases']} cases computed, {ds.attrs['cases_reused']} reused from the "
         f"results directory; the cases' own run times sum to "
         f"{float(np.nansum(ds['wall_time'].values)):.0f} s). Model: "
-        "`SeaSimulator` (memory radiation, docs/time_domain.md section 13), JONSWAP "
+        f"{_engine_name(ds.attrs.get('runner'))} (memory radiation, docs/time_domain.md "
+        "section 13), JONSWAP "
         f"Tp = {tp:.3f} s (ωp = {2 * math.pi / tp:.2f} rad/s), γ = {s.peak_enhancement}, "
         f"{s.wave_components} components, seed {seed}; record {s.record_periods:g} peak "
         f"encounter periods after a ramp of {s.ramp_periods:g} and {s.settle_periods:g} "
