@@ -4,13 +4,16 @@ each radiation strategy in the same process, interleaved runs, medians and the r
     python benchmarks/bench_native_kernel.py OLD.fmu NEW.fmu [--runs 9] [--steps 2000]
 
 Both FMUs must be built from the same database (python build.py writes dist/
-CatamaranMotionsNative.fmu; keep a copy of the old one).  Cases (those of
+CatamaranMotionsNative.fmu; keep a copy of the old one) - or, to time a change of the database
+or of the memory fit (both in resources/catamaran_database.bin) with one kernel, the same FMU
+with the other resource.  Cases (those of
 benchmarks/bench_native_fmu.py): the regular wave with frequency radiation (Fn 0.226, w0
 6.5 rad/s, zeta0 3 cm, QNL and linear, doStep = 10 internal RK4 steps), a change of forward
 speed (setReal + doStep alternating minus doStep), the regular wave with memory radiation,
 and JONSWAP Hs 6 cm, Tp 2 pi / 4.5 s, 150 components with memory radiation (QNL, one RK4 step
-per doStep).  Every figure is the median of ``--runs`` runs of the CPU time of this process
-(bare ctypes fmi2DoStep); old and new alternate within each run.
+per doStep; and the same sea in linear mode).  Every figure is the median of ``--runs`` runs
+of the CPU time of this process (bare ctypes fmi2DoStep); old and new alternate within each
+run.
 """
 from __future__ import annotations
 
@@ -46,6 +49,7 @@ def cases(U):
         "memory regular QNL, 10 RK4 steps": ({**regular, "radiation_model": "memory"}, dt10,
                                              1),
         "memory JONSWAP 150 QNL, 1 RK4 step": (sea, 0.01, 8),
+        "memory JONSWAP 150 linear, 1 RK4 step": ({**sea, "mode": "linear"}, 0.01, 8),
     }
 
 

@@ -9,7 +9,9 @@ machine's yardstick (30-34 us on the quiet machine, docs/time_domain.md 13.7), a
 
 ``--before REV`` (a git revision, e.g. integ): its fmu_src/ is exported to a temporary directory
 as the package ``fmu_src_before`` and timed alongside (bit-identity of the two runs is checked
-too).  Without a database argument the newest one ``python build.py`` cached is used.
+too); ``--before-database PATH``: it steps that database instead (a database or memory-fit
+change: the revision's own build.py database); ``--mode linear``: the linear step.  Without a
+database argument the newest one ``python build.py`` cached is used.
 """
 from __future__ import annotations
 
@@ -134,6 +136,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("database", nargs="?")
     ap.add_argument("--before", help="git revision whose fmu_src/ is timed alongside")
+    ap.add_argument("--before-database", help="the database the --before revision steps "
+                    "(default: the same as the current code; a database or fit change: that "
+                    "revision's own build.py database)")
+    ap.add_argument("--mode", default=CASE["mode"], choices=("quasi_nonlinear", "linear"))
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--rounds", type=int, default=7)
@@ -141,18 +147,23 @@ def main():
     a = ap.parse_args()
     warnings.simplefilter("ignore")      # validity = 'warn' (the FMU default) stays on
     path = a.database or shipped_database_path()
+    CASE["mode"] = a.mode
     import fmu_src.sea_simulator as now
     sims = {"after": make(now, path)}
     tmp = tempfile.TemporaryDirectory()
     if a.before:
-        sims["before"] = make(package_at(a.before, tmp.name), path)
+        sims["before"] = make(package_at(a.before, tmp.name), a.before_database or path)
+        print(f"internal step: before {sims['before'][1]:.4f} s, after {sims['after'][1]:.4f} s")
         s0, s1 = sims["after"][0], sims["before"][0]
         X0, X1 = strategy(s0).memory_state, strategy(s1).memory_state   # per station, both layouts
-        same = s0._y == s1._y and np.array_equal(X0, X1)
-        dy = max(abs(p - q) / max(abs(q), 1e-300) for p, q in zip(s0._y, s1._y))
-        dX = np.abs(X0 - X1).max() / np.abs(X1).max()
-        print(f"state after 10 Tp: {'bit-identical' if same else 'different'} (largest "
-              f"relative change: rigid-body state {dy:.3g}, memory states {dX:.3g})")
+        if a.before_database or X0.shape != X1.shape:     # another database or fit
+            print(f"memory states: before {X1.shape}, after {X0.shape} (not compared)")
+        else:
+            same = s0._y == s1._y and np.array_equal(X0, X1)
+            dy = max(abs(p - q) / max(abs(q), 1e-300) for p, q in zip(s0._y, s1._y))
+            dX = np.abs(X0 - X1).max() / np.abs(X1).max()
+            print(f"state after 10 Tp: {'bit-identical' if same else 'different'} (largest "
+                  f"relative change: rigid-body state {dy:.3g}, memory states {dX:.3g})")
     sim, h, st = sims["after"]
     rad = strategy(sim)
     print(f"{path.name if hasattr(path, 'name') else path}: {rad.x.size} stations x "
@@ -167,7 +178,8 @@ def main():
         for k, (s, hk, stk) in sims.items():
             cost[k].append(per_step(s, hk, stk, a.steps, a.runs))
     for k, v in cost.items():
-        print(f"{k:7s}: one QNL RK4 step {statistics.median(v):7.1f} us (median of {a.rounds} "
+        label = "QNL" if k == "regular" or CASE["mode"] == "quasi_nonlinear" else "linear"
+        print(f"{k:7s}: one {label} RK4 step {statistics.median(v):7.1f} us (median of {a.rounds} "
               f"rounds; min {min(v):.1f})" + ("" if k == "regular" else
               f", {statistics.median(x / b for x, b in zip(v, cost['regular'])):.2f} x the "
               f"regular-wave frequency-model step"))
