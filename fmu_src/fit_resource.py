@@ -27,6 +27,7 @@ native FMU's resource ("full", "none"); "speed_dependent" refits at each forward
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 from pathlib import Path
@@ -70,7 +71,13 @@ def database_digest(db) -> str:
     return h.hexdigest()
 
 
+@functools.lru_cache(maxsize=None)
 def _sources_digest() -> str:
+    """SHA-256 of the fit's sources, read once per process: the code that runs is the code
+    imported, and a host that unpacks the FMU again into a new folder and deletes the first one
+    (fmpy's simulate_fmu, twice in one process) finds this module cached in sys.modules with
+    the deleted folder's __file__ (reading it again there made the second fmi2Instantiate fail,
+    and pythonfmu 0.7.0 crashed freeing that half-built instance)."""
     here = Path(__file__).resolve().parent
     h = hashlib.sha256()
     for name in FIT_SOURCES:

@@ -68,6 +68,23 @@ def test_D1_percent_in_user_text_is_escaped_in_log_messages(fmu):
     assert "RAISED fmi2SetString failed with status 3" in out
 
 
+def test_simulate_twice_in_one_process_the_first_folder_deleted(fmu):
+    """fmpy's simulate_fmu twice in one Python process: each call unpacks the FMU into a new
+    temporary folder and deletes it afterwards, so the second instantiation meets the slave's
+    modules cached in sys.modules with the deleted folder's paths (it segfaulted, exit 139:
+    fmi2Instantiate failed reading a source file there and pythonfmu 0.7.0 crashed freeing the
+    half-built instance).  Both runs must give the same record."""
+    code = ("import numpy as np\n"
+            "from fmpy import simulate_fmu\n"
+            "r = [simulate_fmu(%r, stop_time=0.2, output_interval=0.05, output=['heave', 'pitch'])"
+            " for _ in range(2)]\n"
+            "print('SAME', all(np.array_equal(r[0][n], r[1][n]) for n in ('heave', 'pitch')),"
+            " float(np.abs(r[0]['heave']).max()) > 0)\n" % str(fmu))
+    rc, out = run_python(["-c", code])
+    assert rc == 0, f"exit {rc}:\n{out[-3000:]}"
+    assert "SAME True True" in out, out
+
+
 def test_D2_resource_uris_that_pythonfmu_cannot_decode(fmu, tmp_path):
     """Folders with '#', non-ASCII letters, '%' and spaces (fmpy's Path.as_uri()), RFC 8089 forms
     file:/p and file://localhost/p, and a missing folder (NULL + message, no crash)."""
