@@ -157,6 +157,7 @@ static void free_speed(CatSea *s) {
 
 static int prepare_speed(CatSea *s, char *err) {
     s->cs_valid = 0;                                 /* the time vectors change */
+    s->zb_valid = 0;                                 /* and the bound of zeta (omega_e) */
     s->rot_dt = 0.0;                                 /* and their rotation (omega_e) */
     const CatDatabase *db = s->db;
     const CatWaves *sea = &s->sea;
@@ -371,6 +372,7 @@ static void amplitude_set(void *ctx, int changed) {
     int j;
     (void)changed;
     s->cs_valid = 0;
+    s->zb_valid = 0;                                 /* the bound of zeta (amplitudes) */
     for (j = 0; j < 2 * s->sea.n; j++) s->amp2[j] = s->st.ks.wave_amplitude;
     cat_sea_speed_terms(s);
     cat_sea_steepness(s);

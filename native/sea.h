@@ -154,6 +154,11 @@ typedef struct {
      * zeta at the stations, the new episodes' warnings of the last step (validity = 'warn') */
     char steepness[CAT_VALIDITY_MSGLEN];
     double *zeta;
+    /* the bound of |zeta| at the stations without them (issue 21, linear mode: no station pass
+     * to take zeta from): zb_max = max |zeta_i| computed at zb_t (zb_valid), grown by
+     * |t - zb_t| zb_rate (zb_rate = sum a_j |omega_e,j| >= |d zeta_i/dt| after the ramp) */
+    int zb_valid;
+    double zb_t, zb_max, zb_rate, zb_asum, zb_tv;
     int n_validity_messages;
     char validity_messages[N_VC][CAT_VALIDITY_MSGLEN];
 } CatSea;

@@ -212,6 +212,7 @@ int cat_sea_excitation_tables(CatSea *s, double lo, double hi, char *err) {
 void cat_sea_phase_reference(CatSea *s, double t_ref, const double *theta_ref) {
     int j, n = s->sea.n;
     s->cs_valid = 0;
+    s->zb_valid = 0;                                 /* the bound of zeta (the phases) */
     s->st.t_ref = t_ref;
     if (theta_ref != s->theta_ref) memcpy(s->theta_ref, theta_ref, (size_t)n * sizeof(double));
     for (j = 0; j < n; j++) {
@@ -462,30 +463,81 @@ double cat_sea_elevation(CatSea *s, double xp) {       /* wave_elevation (cs of 
     return cat_waves_elevation(s->sea.n, s->k, s->cs, xp);
 }
 
+/* zeta at the stations at time zb_tv (the time vectors there: cat_sea_time_vectors is a cache
+ * hit), max |zeta_i| kept as the start of the bound (sea_zeta_bound) */
+static const double *sea_station_zeta(void *ctx) {
+    CatSea *s = ctx;
+    int nx = s->hull.n_x, n = s->sea.n, i;
+    double zr = 0.0;
+    cat_sea_time_vectors(s, s->zb_tv);
+    for (i = 0; i < nx; i++) {        /* (d_rest + zeta) - d_rest as _time_terms gives it */
+        double z = cat_waves_elevation_rows(n, s->Ec + (size_t)i * n, s->Es + (size_t)i * n,
+                                            s->cs);
+        s->zeta[i] = (s->hull.d_rest[i] + z) - s->hull.d_rest[i];
+        if (fabs(s->zeta[i]) > zr) zr = fabs(s->zeta[i]);
+    }
+    if (s->zb_tv >= s->st.ks.ramp_duration) {         /* ramp 1: the bound may start here */
+        int j;
+        s->zb_valid = 1;
+        s->zb_t = s->zb_tv;
+        s->zb_max = zr;
+        s->zb_rate = s->zb_asum = 0.0;
+        for (j = 0; j < n; j++) {
+            s->zb_rate += fabs(s->amp2[j] * s->we[j]);
+            s->zb_asum += fabs(s->amp2[j]);
+        }
+    }
+    return s->zeta;
+}
+
+/* an upper bound of max_i |zeta_i(t)| after the ramp: |zeta_i(t_b)| + |t - t_b| sum a_j |w_e,j|
+ * (|d zeta_i / dt| <= sum a_j |w_e,j|), with a margin for the rounding of the computed zeta
+ * (1e-9 sum a_j, >> n eps sum a_j + sum a_j w_e ulp(t)): the validity checks compare the
+ * draughts with their limits through this bound first (validity.c largest_draught), so they
+ * reach the stations only when the bound does not decide; -1: no bound (compute zeta) */
+static double sea_zeta_bound(const CatSea *s, double t) {
+    if (!s->zb_valid || t < s->st.ks.ramp_duration) return -1.0;
+    return (s->zb_max + fabs(t - s->zb_t) * s->zb_rate) * (1.0 + 1e-12) + 1e-9 * s->zb_asum;
+}
+
 /* SeaSimulator.validity_wave(t): zeta at the stations (the summed, ramped components), its
  * largest |zeta| and the sea's steepness message */
 void cat_sea_validity_wave(void *ctx, double t, double dt, CatValidityWave *w) {
     CatSea *s = ctx;
-    int nx = s->hull.n_x, n = s->sea.n, i, cached;
+    int nx = s->hull.n_x, i;
     (void)dt;
     cat_sea_time_vectors(s, t);
-    /* the station pass of the last stage had these time vectors (QNL: stage 4 ends the step):
-     * its zeta, the same dot products (issue 21) */
-    cached = s->sta_gen == s->cs_gen;
-    w->zr = 0.0;
-    for (i = 0; i < nx; i++) {        /* (d_rest + zeta) - d_rest as _time_terms gives it */
-        double z = cached ? s->sta_ab[9 * (size_t)i]
-                          : cat_waves_elevation_rows(n, s->Ec + (size_t)i * n,
-                                                     s->Es + (size_t)i * n, s->cs);
-        s->zeta[i] = (s->hull.d_rest[i] + z) - s->hull.d_rest[i];
-        if (fabs(s->zeta[i]) > w->zr) w->zr = fabs(s->zeta[i]);
-    }
-    w->hull = &s->hull;
-    w->zeta = s->zeta;
+    w->zeta = NULL;
     w->stations = NULL;
     w->ctx = NULL;
+    if (s->sta_gen == s->cs_gen) {
+        /* the station pass of the last stage had these time vectors (QNL: stage 4 ends the
+         * step): its zeta, the same dot products (issue 21) */
+        w->zr = 0.0;
+        for (i = 0; i < nx; i++) {    /* (d_rest + zeta) - d_rest as _time_terms gives it */
+            s->zeta[i] = (s->hull.d_rest[i] + s->sta_ab[9 * (size_t)i]) - s->hull.d_rest[i];
+            if (fabs(s->zeta[i]) > w->zr) w->zr = fabs(s->zeta[i]);
+        }
+        w->zeta = s->zeta;
+    } else {
+        /* linear mode (no station pass): the bound of |zeta| first, zeta at the stations only
+         * when a check needs them (issue 21: the same statuses and messages, fewer passes) */
+        double b = sea_zeta_bound(s, t);
+        s->zb_tv = t;
+        if (b >= 0.0) {
+            w->zr = b;
+            w->stations = sea_station_zeta;
+            w->ctx = s;
+        } else {
+            const double *z = sea_station_zeta(s);
+            w->zr = 0.0;
+            for (i = 0; i < nx; i++)
+                if (fabs(z[i]) > w->zr) w->zr = fabs(z[i]);
+            w->zeta = s->zeta;
+        }
+    }
+    w->hull = &s->hull;
     w->linear = s->p.mode == CAT_LINEAR;
     w->steepness = s->steepness[0] ? s->steepness : NULL;
     w->encounter_period = 2.0 * M_PI / s->peak_we;
 }
-

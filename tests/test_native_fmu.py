@@ -969,6 +969,12 @@ VALIDITY_CASES = {   # (parameters, what the first warning says)
     "jonswap_steep_sea": ({"radiation_model": "memory", "sea_state": "jonswap",
                            "significant_wave_height": 0.25, "peak_period": 1.4},
                           "the sea state is steeper than breaking: Hs/lambda_p"),
+    # linear mode (no station pass): the native checks reach zeta at the stations only when a
+    # bound of |zeta| (its last value + |t - t_b| sum a_j |omega_e,j|) does not decide; the
+    # deck first reached after the ramp, so the bound path decides it
+    "jonswap_linear_deck": ({"radiation_model": "memory", "mode": "linear",
+                             "sea_state": "jonswap", "significant_wave_height": 0.15,
+                             "peak_period": 1.4}, "the waterline reaches the deck"),
 }
 
 
@@ -1033,16 +1039,18 @@ def validity_replay(fmus, which, params, plan, dt=0.01):
     return out
 
 
+@pytest.mark.parametrize("mode", ["quasi_nonlinear", "linear"])
 @pytest.mark.parametrize("validity", ["warn", "error"])
-def test_memory_validity_episode_state_save_restore_and_rollback(fmus, speed, validity):
-    """radiation_model = 'memory', the deck reached at t = 1.22 s: a state saved before the
+def test_memory_validity_episode_state_save_restore_and_rollback(fmus, speed, validity, mode):
+    """radiation_model = 'memory' (QNL; linear: the checks through the bound of |zeta|), the
+    deck reached at t = 1.22 s (QNL): a state saved before the
     episode and one inside it (warn), restored (also from the error state after the rolled-back
     step of validity = error): the native FMU gives the pythonfmu FMU's statuses, messages and
     outputs; the replays repeat the first pass exactly, the episode memory travels with the
     state (no second warning when restored inside the episode, the warning again when restored
     before it) and a refused step leaves the outputs of the last good step."""
     params = {"radiation_model": "memory", "wave_amplitude": 0.10, "wave_frequency": 4.5,
-              "forward_speed": speed, "ramp_periods": 1.0, "validity": validity}
+              "forward_speed": speed, "ramp_periods": 1.0, "validity": validity, "mode": mode}
     plan = [("step", 100), ("save", "before"), ("step", 24), ("save", "inside"), ("step", 10),
             ("restore", "inside"), ("step", 10), ("restore", "before"), ("step", 34)]
     nat = validity_replay(fmus, "native", params, plan)
