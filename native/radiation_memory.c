@@ -120,26 +120,40 @@ static int radiation_tables(CatSea *s, char *err) {
     return 0;
 }
 
-/* linear mode: the at-rest read-outs summed over the stations once (rest_sums): the vectors
- * (per pole, (re, im)) w rho, w x rho, w x^2 rho, w m, w x m and the sums of a_inf */
+/* linear mode: the at-rest read-outs summed over the stations once (rest_sums), as five vectors
+ * over the 2P states (Y_a, Y_b) of every pole ((re, im) interleaved), so that X_i = Y_a - x_i Y_b
+ * is never formed: w rho X = [w rho; -w x rho] . Y, w x rho X = [w x rho; -w x^2 rho] . Y,
+ * w m X = [w m; -w x m] . Y and the two ends of [P_c]_L m_e = m(x_L) -
+ * m(x_0) and x m_e: [m_e; -(x m)_e] . Y, [(x m)_e; -(x^2 m)_e] . Y (issue 21: one pass of five
+ * dot products per stage instead of eight and two station read-outs); the sums of a_inf */
 static int rest_sums(CatSea *s, char *err) {
     int nx = s->hull.n_x, P = s->ns, nr2 = 2 * s->nr, i, g;
     const double *x = s->hull.x;
-    s->lin = calloc(10 * (size_t)(P > 0 ? P : 1), sizeof(double));
+    size_t v = 4 * (size_t)P;                      /* one vector: 2P states (re, im) */
+    s->lin = calloc(5 * (v > 0 ? v : 1), sizeof(double));
     if (!s->lin) { cat_fail(err, "out of memory"); return -1; }
     s->A_rest[0] = s->A_rest[1] = s->A_rest[2] = 0.0;
     for (i = 0; i < nx; i++) {
         const double *q = s->rad_rest + (size_t)i * nr2, *rho = q + 2, *mm = q + 2 + 2 * P;
         double w = s->wb[i], wx = w * x[i], wxx = s->wxx[i];
+        double e = (i == nx - 1) - (i == 0);       /* the ends: [.]_L (0 if nx = 1) */
+        double *L = s->lin;
         s->A_rest[0] += w * q[0];
         s->A_rest[1] += w * x[i] * q[0];
         s->A_rest[2] += wxx * q[0];
         for (g = 0; g < 2 * P; g++) {
-            s->lin[g] += w * rho[g];
-            s->lin[2 * P + g] += wx * rho[g];
-            s->lin[4 * P + g] += wxx * rho[g];
-            s->lin[6 * P + g] += w * mm[g];
-            s->lin[8 * P + g] += wx * mm[g];
+            L[g] += w * rho[g];                    /* Y_a half: [0, 2P) */
+            L[2 * P + g] -= wx * rho[g];           /* Y_b half: [2P, 4P) */
+            L[v + g] += wx * rho[g];
+            L[v + 2 * P + g] -= wxx * rho[g];
+            L[2 * v + g] += w * mm[g];
+            L[2 * v + 2 * P + g] -= wx * mm[g];
+            if (e != 0.0) {
+                L[3 * v + g] += e * mm[g];
+                L[3 * v + 2 * P + g] -= e * x[i] * mm[g];
+                L[4 * v + g] += e * x[i] * mm[g];
+                L[4 * v + 2 * P + g] -= e * (x[i] * x[i]) * mm[g];
+            }
         }
     }
     return 0;
@@ -486,6 +500,52 @@ static void readout_sums(const double *rho, const double *mm, const double *xr,
 }
 #endif
 
+/* linear mode: o[k] = Re sum V_k Y over the m = 2P states of every pole (Y_a then Y_b: re, im
+ * arrays) for the five rest vectors V_k of rest_sums (v = 2m doubles apart, (re, im)
+ * interleaved); one pass, per vector the re and im products summed apart in two interleaved
+ * halves (SSE2 lanes on x86-64, the same order in the portable loop), then (re - im) */
+#if defined(__SSE2__) && !defined(CAT_NO_SIMD)
+static void readout_dots5(const double *V, int m, const double *yr, const double *yi,
+                          double o[5]) {
+    __m128d ar[5], ai[5];
+    double u[2], w[2];
+    size_t v = 2 * (size_t)m;
+    int c, k;
+    for (k = 0; k < 5; k++) ar[k] = ai[k] = _mm_setzero_pd();
+    for (c = 0; c + 1 < m; c += 2) {
+        __m128d a = _mm_loadu_pd(yr + c), b = _mm_loadu_pd(yi + c);
+        for (k = 0; k < 5; k++) {
+            const double *g = V + k * v + 2 * c;
+            __m128d g0 = _mm_loadu_pd(g), g1 = _mm_loadu_pd(g + 2);
+            ar[k] = _mm_add_pd(ar[k], _mm_mul_pd(_mm_unpacklo_pd(g0, g1), a));
+            ai[k] = _mm_add_pd(ai[k], _mm_mul_pd(_mm_unpackhi_pd(g0, g1), b));
+        }
+    }
+    for (k = 0; k < 5; k++) {
+        _mm_storeu_pd(u, ar[k]); _mm_storeu_pd(w, ai[k]);
+        o[k] = (u[0] + u[1]) - (w[0] + w[1]);
+        if (c < m) o[k] += V[k * v + 2 * c] * yr[c] - V[k * v + 2 * c + 1] * yi[c];
+    }
+}
+#else
+static void readout_dots5(const double *V, int m, const double *yr, const double *yi,
+                          double o[5]) {
+    double acc[5][4] = {{0}};
+    size_t v = 2 * (size_t)m;
+    int c, k;
+    for (c = 0; c + 1 < m; c += 2)
+        for (k = 0; k < 5; k++) {
+            const double *g = V + k * v + 2 * c;
+            acc[k][0] += g[0] * yr[c]; acc[k][1] += g[2] * yr[c + 1];
+            acc[k][2] += g[1] * yi[c]; acc[k][3] += g[3] * yi[c + 1];
+        }
+    for (k = 0; k < 5; k++) {
+        o[k] = (acc[k][0] + acc[k][1]) - (acc[k][2] + acc[k][3]);
+        if (c < m) o[k] += V[k * v + 2 * c] * yr[c] - V[k * v + 2 * c + 1] * yi[c];
+    }
+}
+#endif
+
 /* QNL: one station's states X = Y_a - x Y_b, made in registers, and its four read-out sums
  * o = (Re sum rho X, Re sum m X) of the value row q and of the slope row qs (rows: a_inf,
  * rho[P], m[P] (re, im)): one pass over the four rows; the products summed per lane as in
@@ -608,22 +668,17 @@ static int rhs(CatSea *s, double t, double y3, double y5, double v3, double v5,
         }
     }
     if (linear) {   /* the at-rest read-outs summed over the stations once (rest_sums) */
-        const double *L = s->lin, *Ybr = Yre + P, *Ybi = Yim + P;
-        double ra, rxa, rb, rxb, ma, mb, junk, P0, P1, ai, ri, mi;
-        readout_sums(L, L + 2 * P, Yre, Yim, P, &ra, &rxa);          /* w rho, w x rho . Y_a */
-        readout_sums(L + 2 * P, L + 4 * P, Ybr, Ybi, P, &rb, &rxb);  /* w x rho, w x^2 rho . Y_b */
-        readout_sums(L + 6 * P, L + 6 * P, Yre, Yim, P, &ma, &junk);   /* w m . Y_a */
-        readout_sums(L + 8 * P, L + 8 * P, Ybr, Ybi, P, &mb, &junk);   /* w x m . Y_b */
+        const double *q0 = s->rad_rest, *q1 = s->rad_rest + (size_t)(nx - 1) * 2 * s->nr;
+        double o[5], P0, P1;
+        readout_dots5(s->lin, 2 * P, Yre, Yim, o);
         A0 = s->A_rest[0]; A1 = s->A_rest[1]; A2 = s->A_rest[2];
-        wr = ra - rb;
-        wxr = rxa - rxb;
-        wP = A0 * (v3 + U * y5) - A1 * v5 + (convect ? ma - mb : 0.0);
-        station_readout(s, 0, Yre, Yim, &ai, &ri, &mi);              /* the ends: [P_c]_L */
-        P0 = ai * ((v3 - x[0] * v5) + U * y5) + (convect ? mi : 0.0);
-        station_readout(s, nx - 1, Yre, Yim, &ai, &ri, &mi);
-        P1 = ai * ((v3 - x[nx - 1] * v5) + U * y5) + (convect ? mi : 0.0);
-        eP = P1 - P0;
-        exP = x[nx - 1] * P1 - x[0] * P0;
+        wr = o[0];
+        wxr = o[1];
+        wP = A0 * (v3 + U * y5) - A1 * v5 + (convect ? o[2] : 0.0);
+        P0 = q0[0] * ((v3 - x[0] * v5) + U * y5);           /* the ends: [P_c]_L */
+        P1 = q1[0] * ((v3 - x[nx - 1] * v5) + U * y5);
+        eP = (P1 - P0) + (convect ? o[3] : 0.0);
+        exP = (x[nx - 1] * P1 - x[0] * P0) + (convect ? o[4] : 0.0);
     } else
         for (i = 0; i < nx; i++) {   /* per station: a_inf, r, mu at its level */
             double ainf, r, mu, V = (v3 - x[i] * v5) + U * y5, Pc, w = wb[i];

@@ -519,10 +519,13 @@ def test_same_outputs_as_pythonfmu(fmus, speed, case):
         assert nat[:, len(REAL_OUTPUTS)].max() > 0
 
 
+@pytest.mark.parametrize("radiation_model", ["frequency", "memory"])
 @pytest.mark.parametrize("mode", ["quasi_nonlinear", "linear"])
-def test_transom_stern_same_outputs_as_pythonfmu(transom_fmus, mode):
+def test_transom_stern_same_outputs_as_pythonfmu(transom_fmus, mode, radiation_model):
+    """The transom stern: the end terms [f]_L are not zero (with memory radiation in linear
+    mode: the convected momentum's end terms folded into the at-rest read-out vectors)."""
     params = {"wave_amplitude": 0.04, "wave_frequency": 5.0, "forward_speed": 2.0,
-              "mode": mode, "ramp_periods": 2.0}
+              "mode": mode, "ramp_periods": 2.0, "radiation_model": radiation_model}
     events = {100: [("real", {"forward_speed": 3.5})]}
     assert_agree(transom_fmus, params, 200, events=events)
 
@@ -1701,7 +1704,8 @@ def test_pcg64_stream_equals_numpy_default_rng(work):
 def test_sea_kernel_equals_python_sea_simulator(database, work, speed, simd):
     """The sea kernel alone (tests/native_sea_driver.c, no FMI layer) against the Python
     SeaSimulator, every output after each of 80 steps of 0.01 s: JONSWAP quasi-non-linear at
-    Fn 0.226 with the speed halved at step 40, Pierson-Moskowitz linear at Fn 0; with the
+    Fn 0.226 with the speed halved at step 40, Pierson-Moskowitz linear at Fn 0 and 0.226 (the
+    at-rest read-out vectors with the convected end terms, issue 21); with the
     station loop the CPU selects (AVX where it has it, issue 21), with the SSE2 loop
     (-DCAT_NO_AVX) and with the portable C loops (-DCAT_NO_SIMD, what non-x86 targets
     compile)."""
@@ -1713,7 +1717,8 @@ def test_sea_kernel_equals_python_sea_simulator(database, work, speed, simd):
     native.write_database_resource(db, res)
     exe = _sea_driver(work, *{"default": [], "sse2": ["-DCAT_NO_AVX"],
                               "portable": ["-DCAT_NO_SIMD"]}[simd])
-    for sea, mode, U, change in (("jonswap", 1, speed, 40), ("pierson_moskowitz", 0, 0.0, -1)):
+    for sea, mode, U, change in (("jonswap", 1, speed, 40), ("pierson_moskowitz", 0, 0.0, -1),
+                                 ("pierson_moskowitz", 0, speed, -1)):   # linear: the U terms
         args = [str(exe), str(res), str(("regular", "jonswap", "pierson_moskowitz").index(sea)),
                 str(mode), "0.03", "5.0", "0.08", "1.4", "3.3", "5", "150", "-", repr(U), "80",
                 "0.01"] + ([str(change), repr(0.5 * U)] if change >= 0 else [])
