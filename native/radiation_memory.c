@@ -161,9 +161,9 @@ static int rest_sums(CatSea *s, char *err) {
 
 /* ------------------------------------------------------------------ per forward speed */
 static void free_speed(CatSea *s) {
-    free(s->k); free(s->wave); free(s->Y_rest); free(s->axis);
+    free(s->k); free(s->wave); free(s->Y_rest); free(s->Y_lin); free(s->axis);
     s->axis = NULL;
-    s->k = s->we = s->amp2 = s->uq = s->Ec = s->Es = s->wave = s->Y_rest = NULL;
+    s->k = s->we = s->amp2 = s->uq = s->Ec = s->Es = s->wave = s->Y_rest = s->Y_lin = NULL;
     free(s->drag_c);
     s->drag_c = s->drag_ze = s->drag_W = NULL;
     if (s->have_stat) { cat_tables_free(&s->stat); s->have_stat = 0; }

@@ -117,6 +117,7 @@ typedef struct {
     double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
     double *wave;                   /* (n_x * n_lv, L) rows (excitation_tables) */
     double *Y_rest;                 /* (4, L) */
+    double *Y_lin;                  /* (6, 2n) linear mode: Y_rest folded per force (issue 21) */
     CatAxisPoint *axis;             /* per component: its point of the database axes */
     double beam_max;                /* largest waterline beam (relative_motion) */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, omega_force, C[4];

@@ -115,8 +115,9 @@ int cat_sea_excitation_tables(CatSea *s, double lo, double hi, char *err) {
         s->k = malloc((size_t)n * (6 + 2 * nx) * sizeof(double));
         s->wave = calloc((size_t)nx * nl * L, sizeof(double));       /* the dry level: 0 */
         s->Y_rest = malloc(4 * (size_t)L * sizeof(double));
+        s->Y_lin = malloc(12 * (size_t)(n > 0 ? n : 1) * sizeof(double));
         s->axis = malloc((size_t)(n > 0 ? n : 1) * sizeof *s->axis);
-        if (!s->k || !s->wave || !s->Y_rest || !s->axis) {
+        if (!s->k || !s->wave || !s->Y_rest || !s->Y_lin || !s->axis) {
             cat_fail(err, "out of memory");
             return -1;
         }
@@ -196,6 +197,20 @@ int cat_sea_excitation_tables(CatSea *s, double lo, double hi, char *err) {
             if (wv == 0.0) continue;
             for (j = 0; j < L; j++)
                 s->Y_rest[(size_t)c * L + j] += wv * (r[j] + t * (r[L + j] - r[j]));
+        }
+    }
+    {   /* linear mode: the rows of each force folded once (their signs and the FK moment),
+         * cs rows f3k, f5k, f3d, f5d, then cq rows f3d, f5d (cat_sea_exciting_forces) */
+        const double *Y = s->Y_rest;
+        double *V = s->Y_lin;
+        int n2 = 2 * n;
+        for (j = 0; j < n2; j++) {
+            V[j] = Y[j];
+            V[n2 + j] = -Y[L + j] + (L > 2 * n2 ? Y[2 * n2 + j] : 0.0);
+            V[2 * n2 + j] = Y[n2 + j];
+            V[3 * n2 + j] = -Y[L + n2 + j];
+            V[4 * n2 + j] = Y[2 * (size_t)L + n2 + j];
+            V[5 * n2 + j] = Y[n2 + j] - Y[3 * (size_t)L + n2 + j];
         }
     }
     {   /* the peak: the component nearest the spectral peak frequency */
@@ -438,14 +453,26 @@ static void station_excitation(CatSea *s, double y3, double y5, int at_rest, Cat
 
 void cat_sea_exciting_forces(CatSea *s, double y3, double y5, CatSeaExcitation *e) {
     if (s->p.mode == CAT_LINEAR) {        /* the rows at rest, summed once per speed (Y_rest) */
-        const double *Y = s->Y_rest, *cs = s->cs, *cq = s->cq;
-        int n2 = 2 * s->sea.n, L = s->L;
-        e->f3k = cat_dot(Y, cs, n2);
-        e->f3d = cat_dot(Y + n2, cs, n2) + cat_dot(Y + 2 * (size_t)L + n2, cq, n2);
-        e->f5k = -cat_dot(Y + L, cs, n2);
-        if (L > 2 * n2) e->f5k += cat_dot(Y + 2 * n2, cs, n2);
-        e->f5d = -cat_dot(Y + L + n2, cs, n2) + cat_dot(Y + n2, cq, n2)
-                 - cat_dot(Y + 3 * (size_t)L + n2, cq, n2);
+        /* and folded per force (Y_lin): one pass over cs with four sums, one over cq with two,
+         * each in two interleaved halves (issue 21: 6 dot products of 2n instead of 8) */
+        const double *V = s->Y_lin, *cs = s->cs, *cq = s->cq;
+        int n2 = 2 * s->sea.n, j;
+        double a[4][2] = {{0}}, b[2][2] = {{0}};
+        for (j = 0; j < n2; j += 2) {             /* n2 = 2 n is even */
+            int k;
+            for (k = 0; k < 4; k++) {
+                a[k][0] += V[k * n2 + j] * cs[j];
+                a[k][1] += V[k * n2 + j + 1] * cs[j + 1];
+            }
+            for (k = 0; k < 2; k++) {
+                b[k][0] += V[(4 + k) * n2 + j] * cq[j];
+                b[k][1] += V[(4 + k) * n2 + j + 1] * cq[j + 1];
+            }
+        }
+        e->f3k = a[0][0] + a[0][1];
+        e->f5k = a[1][0] + a[1][1];
+        e->f3d = (a[2][0] + a[2][1]) + (b[0][0] + b[0][1]);
+        e->f5d = (a[3][0] + a[3][1]) + (b[1][0] + b[1][1]);
         e->ncl = 0.0;
         return;
     }
