@@ -117,6 +117,7 @@ typedef struct {
     double *k, *we, *amp2, *uq, *Ec, *Es;           /* Ec, Es: (n_x, n) cos kx, -sin kx */
     double *wave;                   /* (n_x * n_lv, L) rows (excitation_tables) */
     double *Y_rest;                 /* (4, L) */
+    double *Y_lin;                  /* (6, 2n) linear mode: Y_rest folded per force (issue 21) */
     CatAxisPoint *axis;             /* per component: its point of the database axes */
     double beam_max;                /* largest waterline beam (relative_motion) */
     double peak_we, k_peak, h3_rest, h5_rest, hmax, omega_force, C[4];
@@ -154,6 +155,11 @@ typedef struct {
      * zeta at the stations, the new episodes' warnings of the last step (validity = 'warn') */
     char steepness[CAT_VALIDITY_MSGLEN];
     double *zeta;
+    /* the bound of |zeta| at the stations without them (issue 21, linear mode: no station pass
+     * to take zeta from): zb_max = max |zeta_i| computed at zb_t (zb_valid), grown by
+     * |t - zb_t| zb_rate (zb_rate = sum a_j |omega_e,j| >= |d zeta_i/dt| after the ramp) */
+    int zb_valid;
+    double zb_t, zb_max, zb_rate, zb_asum, zb_tv;
     int n_validity_messages;
     char validity_messages[N_VC][CAT_VALIDITY_MSGLEN];
 } CatSea;

@@ -519,10 +519,13 @@ def test_same_outputs_as_pythonfmu(fmus, speed, case):
         assert nat[:, len(REAL_OUTPUTS)].max() > 0
 
 
+@pytest.mark.parametrize("radiation_model", ["frequency", "memory"])
 @pytest.mark.parametrize("mode", ["quasi_nonlinear", "linear"])
-def test_transom_stern_same_outputs_as_pythonfmu(transom_fmus, mode):
+def test_transom_stern_same_outputs_as_pythonfmu(transom_fmus, mode, radiation_model):
+    """The transom stern: the end terms [f]_L are not zero (with memory radiation in linear
+    mode: the convected momentum's end terms folded into the at-rest read-out vectors)."""
     params = {"wave_amplitude": 0.04, "wave_frequency": 5.0, "forward_speed": 2.0,
-              "mode": mode, "ramp_periods": 2.0}
+              "mode": mode, "ramp_periods": 2.0, "radiation_model": radiation_model}
     events = {100: [("real", {"forward_speed": 3.5})]}
     assert_agree(transom_fmus, params, 200, events=events)
 
@@ -969,6 +972,12 @@ VALIDITY_CASES = {   # (parameters, what the first warning says)
     "jonswap_steep_sea": ({"radiation_model": "memory", "sea_state": "jonswap",
                            "significant_wave_height": 0.25, "peak_period": 1.4},
                           "the sea state is steeper than breaking: Hs/lambda_p"),
+    # linear mode (no station pass): the native checks reach zeta at the stations only when a
+    # bound of |zeta| (its last value + |t - t_b| sum a_j |omega_e,j|) does not decide; the
+    # deck first reached after the ramp, so the bound path decides it
+    "jonswap_linear_deck": ({"radiation_model": "memory", "mode": "linear",
+                             "sea_state": "jonswap", "significant_wave_height": 0.15,
+                             "peak_period": 1.4}, "the waterline reaches the deck"),
 }
 
 
@@ -1033,16 +1042,18 @@ def validity_replay(fmus, which, params, plan, dt=0.01):
     return out
 
 
+@pytest.mark.parametrize("mode", ["quasi_nonlinear", "linear"])
 @pytest.mark.parametrize("validity", ["warn", "error"])
-def test_memory_validity_episode_state_save_restore_and_rollback(fmus, speed, validity):
-    """radiation_model = 'memory', the deck reached at t = 1.22 s: a state saved before the
+def test_memory_validity_episode_state_save_restore_and_rollback(fmus, speed, validity, mode):
+    """radiation_model = 'memory' (QNL; linear: the checks through the bound of |zeta|), the
+    deck reached at t = 1.22 s (QNL): a state saved before the
     episode and one inside it (warn), restored (also from the error state after the rolled-back
     step of validity = error): the native FMU gives the pythonfmu FMU's statuses, messages and
     outputs; the replays repeat the first pass exactly, the episode memory travels with the
     state (no second warning when restored inside the episode, the warning again when restored
     before it) and a refused step leaves the outputs of the last good step."""
     params = {"radiation_model": "memory", "wave_amplitude": 0.10, "wave_frequency": 4.5,
-              "forward_speed": speed, "ramp_periods": 1.0, "validity": validity}
+              "forward_speed": speed, "ramp_periods": 1.0, "validity": validity, "mode": mode}
     plan = [("step", 100), ("save", "before"), ("step", 24), ("save", "inside"), ("step", 10),
             ("restore", "inside"), ("step", 10), ("restore", "before"), ("step", 34)]
     nat = validity_replay(fmus, "native", params, plan)
@@ -1693,7 +1704,8 @@ def test_pcg64_stream_equals_numpy_default_rng(work):
 def test_sea_kernel_equals_python_sea_simulator(database, work, speed, simd):
     """The sea kernel alone (tests/native_sea_driver.c, no FMI layer) against the Python
     SeaSimulator, every output after each of 80 steps of 0.01 s: JONSWAP quasi-non-linear at
-    Fn 0.226 with the speed halved at step 40, Pierson-Moskowitz linear at Fn 0; with the
+    Fn 0.226 with the speed halved at step 40, Pierson-Moskowitz linear at Fn 0 and 0.226 (the
+    at-rest read-out vectors with the convected end terms, issue 21); with the
     station loop the CPU selects (AVX where it has it, issue 21), with the SSE2 loop
     (-DCAT_NO_AVX) and with the portable C loops (-DCAT_NO_SIMD, what non-x86 targets
     compile)."""
@@ -1705,7 +1717,8 @@ def test_sea_kernel_equals_python_sea_simulator(database, work, speed, simd):
     native.write_database_resource(db, res)
     exe = _sea_driver(work, *{"default": [], "sse2": ["-DCAT_NO_AVX"],
                               "portable": ["-DCAT_NO_SIMD"]}[simd])
-    for sea, mode, U, change in (("jonswap", 1, speed, 40), ("pierson_moskowitz", 0, 0.0, -1)):
+    for sea, mode, U, change in (("jonswap", 1, speed, 40), ("pierson_moskowitz", 0, 0.0, -1),
+                                 ("pierson_moskowitz", 0, speed, -1)):   # linear: the U terms
         args = [str(exe), str(res), str(("regular", "jonswap", "pierson_moskowitz").index(sea)),
                 str(mode), "0.03", "5.0", "0.08", "1.4", "3.3", "5", "150", "-", repr(U), "80",
                 "0.01"] + ([str(change), repr(0.5 * U)] if change >= 0 else [])
