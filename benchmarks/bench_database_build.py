@@ -32,13 +32,8 @@ from database_builder.hull import wigley_catamaran  # noqa: E402
 
 def build_py_grid(hull):
     """The grid of ``python build.py`` (default options): default_grid and the tails."""
-    import dataclasses
     import build
-    o = {dest: default for dest, _, _, default, _ in build.GRID_OPTIONS}
-    g = default_grid(hull)
-    return dataclasses.replace(
-        g, omega=build.extend_axis(g.omega, o["tail_encounter_frequency"]),
-        wavenumber=build.extend_axis(g.wavenumber, o["tail_wavenumber"]))
+    return build.database_grid(hull, build.grid_options(build.parse_args([])))
 
 
 def ours(runs, tails=False):

@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import dataclasses
 import io
 import os
 import pstats
@@ -132,11 +131,7 @@ def run_tasks(runs, baseline):
             importlib.import_module(D.__package__ + ".expint")._tables()
         hull = load_hull(build.DEFAULT_HULL)
         o = build.grid_options(build.parse_args([]))
-        g = D_new.default_grid(hull, n_draughts=o["draughts"], n_omega=o["frequencies"],
-                               n_wavenumber=o["wavenumbers"], n_panels=o["panels"])
-        g = dataclasses.replace(g, omega=build.extend_axis(g.omega,
-                                                           o["tail_encounter_frequency"]),
-                                wavenumber=build.extend_axis(g.wavenumber, o["tail_wavenumber"]))
+        g = build.database_grid(hull, o)      # the shipped grid, the same for both builders
         sts = [s for s in hull.stations if not is_zero_beam(s)]
         n = g.draught.size
         best = {"before": [], "after": []}
@@ -194,10 +189,7 @@ def run_profile(sample, root=ROOT):
     _tables()
     hull = load_hull(build.DEFAULT_HULL)
     o = build.grid_options(build.parse_args([]))
-    g = D.default_grid(hull, n_draughts=o["draughts"], n_omega=o["frequencies"],
-                       n_wavenumber=o["wavenumbers"], n_panels=o["panels"])
-    g = dataclasses.replace(g, omega=build.extend_axis(g.omega, o["tail_encounter_frequency"]),
-                            wavenumber=build.extend_axis(g.wavenumber, o["tail_wavenumber"]))
+    g = build.database_grid(hull, o)          # the grid build.py builds
     stations = [st for st in hull.stations if not is_zero_beam(st)]
     distinct = {(st.y.tobytes(), st.z.tobytes()): st for st in stations}
     print(f"grid: {len(hull.stations)} stations ({len(stations)} with beam, {len(distinct)} "

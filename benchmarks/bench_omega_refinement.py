@@ -62,19 +62,14 @@ def curvature_indicator(db):
 
 def refined_database(build, first, last, workers):
     """build.py's default grid with the midpoints of omega intervals first..last added."""
-    from database_builder.database import build_database, default_grid, write_database
+    from database_builder.database import build_database, write_database
     from database_builder.hull import load_hull
     opts = build.grid_options(build.parse_args([]))
     hull = load_hull(build.DEFAULT_HULL)
-    grid = default_grid(hull, n_draughts=opts["draughts"],
-                        wave_frequency_range=tuple(opts["wave_frequency_range"]),
-                        n_omega=opts["frequencies"], n_wavenumber=opts["wavenumbers"],
-                        max_froude_number=opts["max_froude"], n_panels=opts["panels"])
-    omega = build.extend_axis(grid.omega, opts["tail_encounter_frequency"])
+    grid = build.database_grid(hull, opts)
+    omega = grid.omega
     mids = 0.5 * (omega[first:last + 1] + omega[first + 1:last + 2])
-    grid = dataclasses.replace(grid, omega=np.sort(np.concatenate((omega, mids))),
-                               wavenumber=build.extend_axis(grid.wavenumber,
-                                                            opts["tail_wavenumber"]))
+    grid = dataclasses.replace(grid, omega=np.sort(np.concatenate((omega, mids))))
     key = build.database_key(build.DEFAULT_HULL, opts)
     path = build.CACHE_DIR / f"{hull.name}-{key}-halved{first}-{last}.nc"
     return hull, grid, path, build_database, write_database

@@ -108,18 +108,9 @@ def main():
                   + "; ratio " + " ".join(f"{v:.2g}" for v in per_w))
     print(f"  largest ratio spread / (kappa eps M): {c_max:.3g}")
     # the example database's grid (build.py): its worst system, station 10 at the top draught
-    import dataclasses
     import build
-    from database_builder.database import default_grid
-    o = build.grid_options(build.parse_args([]))
     hull = load_hull(build.DEFAULT_HULL)
-    grid = default_grid(hull, n_draughts=o["draughts"],
-                        wave_frequency_range=tuple(o["wave_frequency_range"]),
-                        n_omega=o["frequencies"], n_wavenumber=o["wavenumbers"],
-                        max_froude_number=o["max_froude"], n_panels=o["panels"])
-    grid = dataclasses.replace(
-        grid, omega=build.extend_axis(grid.omega, o["tail_encounter_frequency"]),
-        wavenumber=build.extend_axis(grid.wavenumber, o["tail_wavenumber"]))
+    grid = build.database_grid(hull, build.grid_options(build.parse_args([])))
     i, j = 10, grid.draught.size - 1
     st = hull.stations[i]
     kap = section.system_condition(st.y, st.z, grid.draught[j], hull.separation, grid.omega,
